@@ -1,0 +1,72 @@
+"""Campaign systems: what a Monte Carlo campaign runs, behind one small interface.
+
+The campaign runner (``monte_carlo.campaign``) owns everything around the episodes: the scenario
+file, per-run seeds, workers (local processes or Ray), the results file, resume, statistics and
+the report. A *system* owns its parameters and its episodes. To plug one in, give a module a
+``SYSTEM`` object with these members and add ``name -> 'module:SYSTEM'`` to :data:`SYSTEMS`
+(imported only when a scenario file names it)::
+
+    class DockingSystem:
+        name = 'docking'
+        columns = ('final_distance', 'fuel')     # result columns it fills, report order
+        backends = ('inproc',)                   # 'ros' too if it has a ROS graph
+        batch_size = 1000                        # runs per worker task (vectorised plants: many)
+
+        def validate(self, campaign: CampaignSpec) -> None:
+            '''Raise ValueError('<field>: <reason>') for a bad fixed value or distribution,
+            e.g. 'fixed.chasers: must be >= 1' or 'distributions.spin_deg: ...'.'''
+
+        def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]:
+            '''One row per run, any order: {'run': spec.index, 'success': bool, 'cause': str
+            ('' on success), <any of columns>: float | int | str, 'series': optional dict of
+            equal-length 1-D arrays with a 't' key (s), kept for the envelope figure}.'''
+
+Each run's randomness comes from ``np.random.default_rng(spec.seed)`` (and nothing else), so a
+run re-run alone (``spacegnc mc SCENARIO --only RUN``) is the same run. ``spec.sampled`` holds the
+values the runner drew from the file's ``distributions`` (dotted names -> values) and
+``spec.campaign.fixed`` the fixed ones; a system may draw more itself (motion_sync draws paper
+000's randomisation), from the same generator. A run that raises becomes a failed row with cause
+``error`` and its traceback; the runner retries a failed batch one run at a time so that only
+the bad run is lost. The runner adds ``seed``, the sampled values and ``wall_s``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Iterable, Sequence
+from typing import Protocol
+
+from .scenario_file import CampaignSpec, RunSpec
+
+#: System name -> ``module:attribute`` of its :class:`System`, imported lazily.
+SYSTEMS = {
+    'motion_sync': 'monte_carlo.motion_sync_system:SYSTEM',
+    'docking': 'multi_agent_docking.campaign:SYSTEM',
+}
+
+
+class System(Protocol):
+    """What a campaign runs (see the module docstring)."""
+
+    name: str
+    columns: tuple[str, ...]
+    backends: tuple[str, ...]
+    batch_size: int
+
+    def validate(self, campaign: CampaignSpec) -> None: ...
+
+    def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]: ...
+
+
+def get_system(name: str) -> System:
+    """The registered system ``name``; a ValueError naming ``system`` if it is unknown or its
+    package is not installed."""
+    if name not in SYSTEMS:
+        raise ValueError(f'system: unknown system {name!r} (one of {", ".join(SYSTEMS)})')
+    module_name, attribute = SYSTEMS[name].split(':')
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        raise ValueError(f'system: {name!r} needs the {module_name.split(".")[0]} package, '
+                         f'which is not installed ({exc}); run tools/bootstrap') from None
+    return getattr(module, attribute)
