@@ -1,4 +1,4 @@
-"""The ``spacegnc`` command: episodes in process or as a ROS graph, and the node runner.
+"""The ``spacegnc`` command: episodes in process or as a ROS graph, campaigns, the node runner.
 
 Exit codes: 0 success, 1 failed episode, 2 bad input (the message names the field).
 """
@@ -24,6 +24,7 @@ from drl_guidance.core.motion_sync import (
 )
 from space_manipulator_dynamics.core.dataclass_io import from_dict
 
+from . import campaign_command
 from .bags.commands import bag_info, bag_play
 from .core.episode import EpisodeResult, run_episode
 from .figures import plot_ee_errors
@@ -154,6 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_argument('--no-clock', action='store_true',
                       help="publish no /clock (neither the bag's nor a synthesised one)")
     play.set_defaults(handler=bag_play)
+    campaign_command.register(commands)
     return parser
 
 

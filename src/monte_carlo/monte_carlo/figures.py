@@ -1,4 +1,5 @@
-"""Figures in the style of the papers' (paper 001 Fig. 5: errors against time, thresholds)."""
+"""Figures in the style of the papers': errors against time with thresholds, and a campaign's
+histograms, success against a parameter and error envelopes (paper 001 Figs. 5 and 9)."""
 
 from __future__ import annotations
 
@@ -10,8 +11,10 @@ matplotlib.use('Agg')          # headless: campaigns and CI have no display
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from scipy.stats import gaussian_kde  # noqa: E402
 
 from .core.episode import EpisodeResult  # noqa: E402
+from .core.statistics import Bin  # noqa: E402
 
 
 def plot_ee_errors(result: EpisodeResult, path: Path, threshold_m: float,
@@ -34,8 +37,77 @@ def plot_ee_errors(result: EpisodeResult, path: Path, threshold_m: float,
     axes[-1].set_xlabel('time [s]')
     status = 'success' if verdict.success else f'failure ({verdict.cause})'
     fig.suptitle(f'{title}  {status}'.strip())
+    return _save(fig, path)
+
+
+def _save(fig: plt.Figure, path: Path) -> Path:
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_histograms(samples: dict[str, np.ndarray], path: Path, title: str = '') -> Path:
+    """One histogram per named sample (s), each with its Gaussian kernel density fit, scaled
+    to counts (paper 000's first-entry and time-inside distributions)."""
+    fig, axes = plt.subplots(1, len(samples), figsize=(5 * len(samples), 3.8), squeeze=False)
+    for ax, (label, values) in zip(axes[0], samples.items(), strict=True):
+        values = values[np.isfinite(values)]
+        ax.set_xlabel(label)
+        ax.set_ylabel('runs')
+        ax.grid(True, alpha=0.3)
+        if values.size == 0:
+            ax.text(0.5, 0.5, 'no run', ha='center', transform=ax.transAxes)
+            continue
+        counts, edges, _ = ax.hist(values, bins=min(30, max(5, values.size // 3)), alpha=0.6)
+        if np.unique(values).size > 2:
+            grid = np.linspace(edges[0], edges[-1], 200)
+            density = gaussian_kde(values)(grid) * values.size * (edges[1] - edges[0])
+            ax.plot(grid, density, color='tab:red', lw=1.5, label='kernel density')
+            ax.legend(loc='upper right')
+    fig.suptitle(title)
+    return _save(fig, path)
+
+
+def plot_success_vs(bins: list[Bin], path: Path, parameter: str, title: str = '') -> Path:
+    """Success rate per bin of a parameter with 95 % Wilson bars (paper 001 Fig. 9)."""
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    centres = np.array([(b.low + b.high) / 2 for b in bins])
+    rates = np.array([b.rate.value for b in bins]) * 100
+    below = rates - np.array([b.rate.low for b in bins]) * 100
+    above = np.array([b.rate.high for b in bins]) * 100 - rates
+    ax.errorbar(centres, rates, yerr=[below, above], fmt='o-', capsize=4)
+    for x, b in zip(centres, bins, strict=True):
+        ax.annotate(f'{b.rate.n}', (x, 2), ha='center', fontsize=8, color='gray')
+    ax.set_ylim(0, 105)
+    ax.set_xlabel(parameter)
+    ax.set_ylabel('success [%] (95 % Wilson)')
+    ax.grid(True, alpha=0.3)
+    ax.set_title(title)
+    return _save(fig, path)
+
+
+def plot_envelopes(t: np.ndarray, series: dict[str, tuple[np.ndarray, float | None]], path: Path,
+                   title: str = '') -> Path:
+    """Median, 5-95 % and min-max of every run's error against time (paper 001 Fig. 5).
+
+    :param t: (k,) common time grid, s.
+    :param series: label -> ((runs, k) values, NaN after a run's end; threshold or None).
+    """
+    fig, axes = plt.subplots(len(series), 1, figsize=(8, 2.4 * len(series)), sharex=True,
+                             squeeze=False)
+    for ax, (label, (values, limit)) in zip(axes[:, 0], series.items(), strict=True):
+        floor = np.maximum(values, 1e-4)
+        low, p5, p50, p95, high = np.nanpercentile(floor, [0, 5, 50, 95, 100], axis=0)
+        ax.fill_between(t, low, high, color='tab:blue', alpha=0.15, label='min-max')
+        ax.fill_between(t, p5, p95, color='tab:blue', alpha=0.3, label='5-95 %')
+        ax.semilogy(t, p50, color='tab:blue', lw=1.2, label='median')
+        if limit is not None:
+            ax.axhline(limit, color='tab:red', ls='--', lw=1, label='threshold')
+        ax.set_ylabel(label)
+        ax.grid(True, which='both', alpha=0.3)
+    axes[0, 0].legend(loc='upper right', fontsize=8)
+    axes[-1, 0].set_xlabel('time [s]')
+    fig.suptitle(title)
+    return _save(fig, path)

@@ -155,6 +155,8 @@ class RunSpec:
     :param backend: ``inproc`` or ``ros``.
     :param run_dir: folder for this run's logs and bag ('' = the system needs none).
     :param record: record this run (ros backend) to ``run_dir/bag``.
+    :param domain_id: ``ROS_DOMAIN_ID`` of the run's graph (ros backend), distinct among the
+        runs that may run at once.
     """
 
     index: int
@@ -164,6 +166,7 @@ class RunSpec:
     backend: str = 'inproc'
     run_dir: str = ''
     record: bool = False
+    domain_id: int = 0
 
     def rng(self, stream: int) -> np.random.Generator:
         """Independent generator ``stream`` of this run: 0 draws ``distributions``, systems
@@ -189,7 +192,7 @@ def draw(campaign: CampaignSpec, seed: int) -> dict[str, Any]:
 
 
 def run_spec(campaign: CampaignSpec, index: int, **how: Any) -> RunSpec:
-    """Run ``index`` of ``campaign`` (``how``: backend, run_dir, record)."""
+    """Run ``index`` of ``campaign`` (``how``: backend, run_dir, record, domain_id)."""
     seed = run_seed(campaign.seed, index)
     return RunSpec(index, seed, draw(campaign, seed), campaign, **how)
 

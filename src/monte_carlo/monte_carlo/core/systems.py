@@ -8,7 +8,8 @@ the report. A *system* owns its parameters and its episodes. To plug one in, giv
 
     class DockingSystem:
         name = 'docking'
-        columns = ('final_distance', 'fuel')     # result columns it fills, report order
+        columns = ('spin_deg', 'final_distance', 'fuel')   # result columns, report order
+        parameters = ('spin_deg',)               # those of columns that are drawn inputs
         backends = ('inproc',)                   # 'ros' too if it has a ROS graph
         batch_size = 1000                        # runs per worker task (vectorised plants: many)
 
@@ -50,6 +51,7 @@ class System(Protocol):
 
     name: str
     columns: tuple[str, ...]
+    parameters: tuple[str, ...]
     backends: tuple[str, ...]
     batch_size: int
 

@@ -1,0 +1,166 @@
+"""A Monte Carlo campaign, headless: scenario file -> runs on workers -> results -> report.
+
+``out/`` holds ``campaign.json`` (the scenario, its digest, the columns), ``results.csv`` (one
+row per finished run, see :mod:`.core.results`), ``series/`` (each run's errors at 1 Hz),
+``runs/run_<i>/`` (ros backend: episode file, node logs, ``bag/`` when recorded) and, at the end,
+``summary.json``, ``report.md`` and the figures. A resumed campaign must be the same campaign
+(same digest); it runs only the runs that have no row.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import sys
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+from tqdm import tqdm
+
+from .core.results import ResultsStore
+from .core.scenario_file import CampaignSpec, RunSpec, merge, parse_campaign, run_spec
+from .core.statistics import Rate, success_rate
+from .core.systems import get_system
+from .report import write_report
+from .workers import run_local, run_ray
+
+CAMPAIGN_FILE = 'campaign.json'
+COMMON_COLUMNS = ('success', 'cause', 'wall_s', 'traceback')
+
+
+def scenario_dir() -> Path:
+    """``share/monte_carlo/scenarios`` of the sourced workspace."""
+    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        path = Path(prefix) / 'share' / 'monte_carlo' / 'scenarios'
+        if prefix and path.is_dir():
+            return path
+    raise ValueError('scenario: the shipped scenarios are not installed (AMENT_PREFIX_PATH; '
+                     'run tools/bootstrap)')
+
+
+def shipped_scenarios() -> list[str]:
+    return sorted(path.stem for path in scenario_dir().glob('*.yaml'))
+
+
+def load_campaign(name_or_path: str, seed: int | None = None, guidance: str | None = None,
+                  values: dict[str, Any] | None = None) -> CampaignSpec:
+    """A shipped scenario by name (``motion_sync``) or a scenario file, validated, with the
+    command line's overrides: ``values`` (dotted name -> value) are fixed, replacing any
+    distribution of the same name."""
+    path = Path(name_or_path)
+    if path.suffix not in ('.yaml', '.yml'):
+        path = scenario_dir() / f'{name_or_path}.yaml'
+        if not path.is_file():
+            raise ValueError(f'scenario: no shipped scenario {name_or_path!r} (one of '
+                             f'{", ".join(shipped_scenarios())}; or a .yaml file)')
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f'scenario: cannot read {path}: {exc}') from None
+    campaign = parse_campaign(data, path.stem)
+    changes = {'seed': seed, 'guidance': guidance}
+    campaign = replace(campaign, **{k: v for k, v in changes.items() if v is not None})
+    if values:
+        campaign = replace(campaign, fixed=merge(campaign.fixed, values), distributions={
+            k: v for k, v in campaign.distributions.items() if k not in values})
+    get_system(campaign.system).validate(campaign)
+    return campaign
+
+
+@dataclass(frozen=True)
+class Options:
+    """How to run a campaign (the ``spacegnc mc`` options).
+
+    :param runs: run indices 0..runs-1.  :param only: just this run (to redo one alone).
+    :param backend: ``inproc`` or ``ros``.  :param workers: local processes.
+    :param ray: Ray address (``auto``) instead of local workers.
+    :param record: record the first ``record`` runs (ros backend; -1: all).
+    """
+
+    runs: int
+    backend: str = 'inproc'
+    workers: int = 1
+    ray: str | None = None
+    record: int = 0
+    resume: bool = False
+    only: int | None = None
+    progress: bool = True
+
+
+def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
+    """Run what is not done yet, append each row as it finishes, write the report."""
+    system = get_system(campaign.system)
+    if options.backend not in system.backends:
+        raise ValueError(f'backend: {campaign.system} runs on {", ".join(system.backends)}, '
+                         f'not {options.backend!r}')
+    if options.record and options.backend != 'ros':
+        raise ValueError('record: only the ros backend records bags')
+    out = Path(out)
+    columns = _columns(campaign, system.columns)
+    _check_same_campaign(out, campaign, options.resume)
+    store = ResultsStore(out, columns, options.resume)
+    _write_json(out / CAMPAIGN_FILE, {
+        'scenario': campaign.name, 'digest': campaign.digest(), 'system': campaign.system,
+        'guidance': campaign.guidance, 'seed': campaign.seed, 'runs': options.runs,
+        'backend': options.backend, 'columns': columns,
+        'parameters': sorted({*campaign.distributions, *system.parameters}),
+        'file': {'description': campaign.description, 'fixed': campaign.fixed,
+                 'randomisation': campaign.randomisation,
+                 'distributions': {k: {'dist': type(v).__name__.lower(), **vars(v)}
+                                   for k, v in campaign.distributions.items()}}})
+    wanted = [options.only] if options.only is not None else range(options.runs)
+    done = store.done()
+    todo = [i for i in wanted if i not in done]
+    domain_base = random.SystemRandom().randrange(232)
+    specs = [run_spec(campaign, i, backend=options.backend,
+                      run_dir=str(out / 'runs' / f'run_{i:05d}') if options.backend == 'ros'
+                      else '',
+                      record=options.record < 0 or i < options.record,
+                      domain_id=1 + (domain_base + i) % 232) for i in todo]
+    batches = [specs[i:i + system.batch_size] for i in range(0, len(specs), system.batch_size)]
+    if options.ray:
+        results = run_ray(campaign.system, batches, options.ray)
+    else:
+        results = run_local(campaign.system, batches, max(1, min(options.workers, len(batches))))
+    _run(store, {spec.index: spec for spec in specs}, results, options.progress)
+    write_report(out)
+    successes = sum(row['success'] == 'True' for row in store.rows)
+    return success_rate(successes, len(store.rows))
+
+
+def _run(store: ResultsStore, specs: dict[int, RunSpec], results, progress: bool) -> None:
+    rows = store.rows
+    bar = tqdm(total=len(specs), unit='run', file=sys.stderr, disable=not progress,
+               dynamic_ncols=True, desc='campaign')
+    with bar:
+        for batch in results:
+            for row in batch:
+                spec = specs[row['run']]
+                store.append({**row, 'seed': spec.seed, **spec.sampled})
+            successes = sum(row['success'] == 'True' for row in rows)
+            bar.set_postfix_str(f'success {successes}/{len(rows)}', refresh=False)
+            bar.update(len(batch))
+
+
+def _columns(campaign: CampaignSpec, system_columns: tuple[str, ...]) -> list[str]:
+    names = ['run', 'seed', *sorted(campaign.distributions), *system_columns, *COMMON_COLUMNS]
+    return list(dict.fromkeys(names))
+
+
+def _check_same_campaign(out: Path, campaign: CampaignSpec, resume: bool) -> None:
+    path = out / CAMPAIGN_FILE
+    if resume and path.is_file():
+        digest = json.loads(path.read_text())['digest']
+        if digest != campaign.digest():
+            raise ValueError(f'resume: {out} holds another campaign (digest {digest}, this one '
+                             f'{campaign.digest()}): same scenario file and --seed, or another '
+                             '--out')
+
+
+def _write_json(path: Path, data: dict) -> None:
+    partial = path.with_suffix('.partial')
+    partial.write_text(json.dumps(data, indent=2, default=list) + '\n')
+    os.replace(partial, path)

@@ -1,0 +1,172 @@
+"""The ``motion_sync`` campaign system: paper 000's episode, in process or as the ROS graph.
+
+A run's scenario is, in order: the file's ``fixed`` values (any :class:`MotionSyncScenario`
+field, nested), paper 000's draw (:func:`sample_scenario` with the file's ``randomisation``,
+unless it is null) from generator 1 of the run, and then the fixed and sampled values written
+over that draw, so a value the file names always wins. Joint failures (paper 002) are this
+system with a ``locks`` entry. Both backends run the same :class:`EpisodeSetup`, so in lockstep
+they give the same row.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import fields, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from drl_guidance.core.episode_setup import EpisodeSetup, GuidanceSetup
+from drl_guidance.core.motion_sync import (
+    MotionSyncScenario,
+    Randomisation,
+    episode_setup,
+    sample_scenario,
+)
+from space_manipulator_dynamics.core.dataclass_io import from_dict, to_dict
+from space_manipulator_dynamics.core.validation import require
+
+from .core.episode import run_episode
+from .core.scenario_file import CampaignSpec, RunSpec, merge
+from .graph import EpisodeGraph
+
+#: Sample rate of the error series kept for the envelope figure, Hz.
+SERIES_RATE_HZ = 1.0
+
+
+def scenario_of(spec: RunSpec) -> MotionSyncScenario:
+    """The run's scenario (see the module docstring)."""
+    return build_scenario(spec.campaign, spec.parameters(), spec.rng(1))
+
+
+def build_scenario(campaign: CampaignSpec, parameters: Mapping[str, Any],
+                   rng: np.random.Generator) -> MotionSyncScenario:
+    base = from_dict(MotionSyncScenario, dict(parameters), 'scenario')
+    if campaign.randomisation is None:
+        return base
+    drawn = sample_scenario(rng, randomisation(campaign), base)
+    return from_dict(MotionSyncScenario, merge(to_dict(drawn), _dotted(parameters)), 'scenario')
+
+
+def randomisation(campaign: CampaignSpec) -> Randomisation:
+    """The file's ``randomisation`` section, checked: ranges low <= high, sizes >= 0."""
+    rnd = from_dict(Randomisation, dict(campaign.randomisation or {}), 'randomisation')
+    for f in fields(Randomisation):
+        value = getattr(rnd, f.name)
+        if isinstance(value, tuple):
+            require(value[0] <= value[1], f'randomisation.{f.name}',
+                    f'low must be <= high, got {list(value)}')
+        elif value is not None:
+            require(value >= 0.0, f'randomisation.{f.name}', f'must be >= 0, got {value}')
+    if rnd.target_radius is not None:
+        require(rnd.target_radius[0] > 0.0, 'randomisation.target_radius',
+                f'radii must be > 0, got {list(rnd.target_radius)}')
+    return rnd
+
+
+def _dotted(parameters: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
+    """Nested mapping -> ``{'a.b': value}`` (lists are values)."""
+    flat = {}
+    for key, value in parameters.items():
+        if isinstance(value, Mapping):
+            flat.update(_dotted(value, f'{prefix}{key}.'))
+        else:
+            flat[f'{prefix}{key}'] = value
+    return flat
+
+
+def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
+    """The file's ``guidance`` (classical, ppo or a policy file) applied to ``setup``."""
+    if guidance == 'classical':
+        return setup
+    from drl_guidance.core.episode_setup import select_guidance  # torch only for policies
+    try:
+        return select_guidance(setup, guidance)
+    except (OSError, RuntimeError) as exc:
+        raise ValueError(f'guidance: cannot load {guidance!r}: {exc}') from None
+
+
+def run_setup(spec: RunSpec, scenario: MotionSyncScenario) -> EpisodeSetup:
+    setup = episode_setup(scenario)
+    return replace(setup, guidance=guidance_setup(setup.guidance, spec.campaign.guidance))
+
+
+class MotionSyncSystem:
+    """Paper 000's motion synchronisation (and paper 002's joint failures, with ``locks``)."""
+
+    name = 'motion_sync'
+    parameters = ('omega_trg_deg', 'omega_err_deg', 'target_radius', 'grasp_radius',
+                  'base_offset', 'joint_offset_deg', 'locked_joint')
+    columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
+               'final_attitude_deg', 'min_singular_value', 'duration')
+    backends = ('inproc', 'ros')
+    batch_size = 1
+
+    def validate(self, campaign: CampaignSpec) -> None:
+        """Build the scenario with every distribution at each of its extremes."""
+        randomisation(campaign)
+        rng = np.random.default_rng(0)
+        setup = episode_setup(build_scenario(campaign, merge(campaign.fixed, {}), rng))
+        guidance_setup(setup.guidance, campaign.guidance)
+        firsts = {name: d.extremes()[0] for name, d in campaign.distributions.items()}
+        for name, distribution in campaign.distributions.items():
+            for value in distribution.extremes():
+                try:
+                    build_scenario(campaign, merge(campaign.fixed, {**firsts, name: value}), rng)
+                except ValueError as exc:
+                    raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
+
+    def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]:
+        for spec in runs:
+            scenario = scenario_of(spec)
+            setup = run_setup(spec, scenario)
+            if spec.backend == 'ros':
+                result = _graph_result(spec, setup, scenario)
+            else:
+                episode = run_episode(scenario, setup.guidance.build())
+                v = episode.verdict
+                result = {'t': episode.t, 'along': episode.along, 'across': episode.across,
+                          'attitude': episode.attitude, 'success': v.success,
+                          'first_entry': v.first_entry, 'longest_inside': v.longest_inside,
+                          'cause': v.cause, 'min_singular_value': episode.min_singular_value}
+            yield _row(spec, scenario, result)
+
+
+def _graph_result(spec: RunSpec, setup: EpisodeSetup, scenario: MotionSyncScenario) -> dict:
+    """The run as the ROS graph on its own domain; a run without a verdict is a failure."""
+    run_dir = Path(spec.run_dir)
+    graph = EpisodeGraph(setup, run_dir, domain_id=spec.domain_id,
+                         record=run_dir / 'bag' if spec.record else None)
+    outcome = graph.run(timeout=60.0 + 4.0 * scenario.duration)
+    if outcome.result is None:
+        return {'success': False, 'cause': outcome.cause}
+    return outcome.result
+
+
+def _row(spec: RunSpec, scenario: MotionSyncScenario, result: Mapping[str, Any]) -> dict:
+    row = {
+        'run': spec.index, 'success': bool(result['success']), 'cause': result['cause'],
+        'omega_trg_deg': scenario.omega_trg_deg, 'omega_err_deg': scenario.omega_err_deg,
+        'target_radius': scenario.target.radius,
+        'grasp_radius': float(np.hypot(*scenario.grasp_point)),
+        'base_offset': float(np.linalg.norm(scenario.base_offset)),
+        'joint_offset_deg': float(np.abs(scenario.joint_offsets_deg).max()),
+        'locked_joint': ' '.join(str(lock.joint) for lock in scenario.locks),
+        'duration': scenario.duration,
+    }
+    if 't' not in result:
+        return row
+    t = np.asarray(result['t'])
+    errors = {key: np.asarray(result[key]) for key in ('along', 'across', 'attitude')}
+    row.update(first_entry=result['first_entry'], longest_inside=result['longest_inside'],
+               min_singular_value=result['min_singular_value'],
+               final_along=float(errors['along'][-1]), final_across=float(errors['across'][-1]),
+               final_attitude_deg=math.degrees(errors['attitude'][-1]))
+    step = max(1, round(scenario.monitor_rate_hz / SERIES_RATE_HZ))
+    row['series'] = {'t': t[step - 1::step],
+                     **{key: value[step - 1::step] for key, value in errors.items()}}
+    return row
+
+
+SYSTEM = MotionSyncSystem()

@@ -1,0 +1,155 @@
+"""A campaign's report from its folder alone: ``summary.json``, ``report.md`` and PNG figures.
+
+Reads ``campaign.json``, ``results.csv`` and ``series/``, so ``spacegnc report DIR`` rebuilds
+it at any time, also from a campaign that was killed half-way.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+from .core.results import RESULTS_FILE, SERIES_DIR, read_rows, unescape
+from .core.statistics import success_by_bin, success_rate
+from .figures import plot_envelopes, plot_histograms, plot_success_vs
+
+#: Series (key in series/*.npz) -> label, scale to the plotted unit, threshold key.
+SERIES = {'along': (r'$e_{p,ax}$ [cm]', 100.0, 'position'),
+          'across': (r'$e_{p,tx}$ [cm]', 100.0, 'position'),
+          'attitude': (r'$e_\alpha$ [deg]', 180.0 / math.pi, 'attitude')}
+
+
+def _floats(rows: list[dict[str, str]], column: str) -> np.ndarray:
+    def value(text: str) -> float:
+        try:
+            return float(text)
+        except ValueError:
+            return math.nan
+    return np.array([value(row.get(column, '')) for row in rows], dtype=float)
+
+
+def _stats(values: np.ndarray) -> dict[str, float] | None:
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return None
+    return {'n': int(values.size), 'mean': float(values.mean()),
+            'median': float(np.median(values)), 'min': float(values.min()),
+            'max': float(values.max())}
+
+
+def summarise(campaign: dict, rows: list[dict[str, str]]) -> dict:
+    """The campaign's numbers: rate and interval, causes, time statistics, wall time."""
+    success = [row['success'] == 'True' for row in rows]
+    rate = success_rate(sum(success), len(rows))
+    return {
+        'scenario': campaign['scenario'], 'system': campaign['system'],
+        'guidance': campaign['guidance'], 'backend': campaign['backend'],
+        'seed': campaign['seed'], 'runs_planned': campaign['runs'], 'runs_done': len(rows),
+        'successes': rate.successes, 'success_rate': rate.value, 'wilson_95': [rate.low,
+                                                                               rate.high],
+        'verdict': str(rate),
+        'causes': dict(Counter(row['cause'] for row in rows if row['success'] != 'True')),
+        'first_entry_s': _stats(_floats(rows, 'first_entry')),
+        'longest_inside_s': _stats(_floats(rows, 'longest_inside')),
+        'min_singular_value': _stats(_floats(rows, 'min_singular_value')),
+        'wall_s': _stats(_floats(rows, 'wall_s')),
+    }
+
+
+def _envelope(out: Path, rows: list[dict[str, str]], thresholds: dict[str, float]) -> Path | None:
+    runs = [out / SERIES_DIR / f'run_{int(row["run"]):05d}.npz' for row in rows]
+    loaded = [np.load(path) for path in runs if path.is_file()]
+    loaded = [data for data in loaded if data['t'].size]
+    if not loaded:
+        return None
+    longest = max(loaded, key=lambda data: data['t'].size)['t']
+    series = {}
+    for key, (label, scale, limit) in SERIES.items():
+        if key not in loaded[0]:
+            continue
+        grid = np.full((len(loaded), longest.size), np.nan)
+        for i, data in enumerate(loaded):
+            grid[i, :data[key].size] = data[key] * scale
+        series[label] = (grid, thresholds[limit] if limit in thresholds else None)
+    return plot_envelopes(longest, series, out / 'envelopes.png',
+                          f'{len(loaded)} runs: median, 5-95 %, min-max')
+
+
+def _thresholds(campaign: dict) -> dict[str, float]:
+    """The success thresholds in the plotted units (motion_sync's; others have none)."""
+    if campaign['system'] != 'motion_sync':
+        return {}
+    from drl_guidance.core.task import Thresholds
+    fixed = campaign['file']['fixed'].get('thresholds', {})
+    thresholds = Thresholds(**fixed)
+    return {'position': thresholds.position * 100, 'attitude': thresholds.attitude_deg}
+
+
+def write_report(out: Path) -> Path:
+    """Write ``summary.json``, ``report.md`` and the figures into ``out``; returns report.md."""
+    out = Path(out)
+    try:
+        campaign = json.loads((out / 'campaign.json').read_text())
+        rows = read_rows(out / RESULTS_FILE)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f'results: {out} is not a campaign folder ({exc})') from None
+    summary = summarise(campaign, rows)
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    title = f'{campaign["scenario"]}, {campaign["guidance"]} guidance'
+    lines = [f'# Campaign {campaign["scenario"]}', '',
+             f'System `{campaign["system"]}`, guidance `{campaign["guidance"]}`, backend '
+             f'`{campaign["backend"]}`, campaign seed {campaign["seed"]}, '
+             f'{len(rows)} of {campaign["runs"]} runs done.', '',
+             f'**{summary["verdict"]}**', '']
+    if summary['causes']:
+        lines += ['| failure cause | runs |', '|---|---|']
+        lines += [f'| {cause} | {n} |' for cause, n in sorted(summary['causes'].items())]
+        lines.append('')
+    timed = [(name, summary[key]) for name, key in (
+        ('first entry (s)', 'first_entry_s'), ('longest inside (s)', 'longest_inside_s'),
+        ('smallest GJM singular value', 'min_singular_value'), ('wall per run (s)', 'wall_s'))
+        if summary[key]]
+    if timed:
+        lines += ['| quantity | runs | mean | median | min | max |', '|---|---|---|---|---|---|']
+        lines += [f'| {name} | {s["n"]} | {s["mean"]:.3f} | {s["median"]:.3f} | '
+                  f'{s["min"]:.3f} | {s["max"]:.3f} |' for name, s in timed]
+        lines.append('')
+    figures = []
+    if rows and 'first_entry' in rows[0]:
+        figures.append(plot_histograms(
+            {'first entry [s]': _floats(rows, 'first_entry'),
+             'longest time inside [s]': _floats(rows, 'longest_inside')},
+            out / 'times.png', title))
+    envelope = _envelope(out, rows, _thresholds(campaign))
+    if envelope is not None:
+        figures.append(envelope)
+    success = np.array([row['success'] == 'True' for row in rows])
+    for parameter in campaign['parameters']:
+        values = _floats(rows, parameter)
+        if np.unique(values[np.isfinite(values)]).size < 2:
+            continue
+        bins = success_by_bin(values, success)
+        figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png', parameter,
+                                       title))
+        lines += [f'Success against `{parameter}`:', '', '| bin | runs | success | 95 % Wilson |',
+                  '|---|---|---|---|']
+        lines += [f'| {b.low:.4g} – {b.high:.4g} | {b.rate.n} | {100 * b.rate.value:.1f} % | '
+                  f'{100 * b.rate.low:.1f}–{100 * b.rate.high:.1f} % |' for b in bins]
+        lines.append('')
+    lines += [f'![{path.stem}]({path.name})' for path in figures]
+    errors = [row for row in rows if row['cause'] == 'error']
+    if errors:
+        lines += ['', '## Runs that raised', '']
+        for row in errors:
+            lines += [f'Run {row["run"]} (seed {row["seed"]}):', '', '```',
+                      unescape(row['traceback']).rstrip(), '```', '']
+    path = out / 'report.md'
+    partial = path.with_suffix('.partial')
+    partial.write_text('\n'.join(lines).rstrip() + '\n')
+    os.replace(partial, path)
+    return path

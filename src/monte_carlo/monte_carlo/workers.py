@@ -1,0 +1,82 @@
+"""Where a campaign's batches run: local worker processes, or the workers of a Ray cluster.
+
+Both run :func:`execute` on one batch of :class:`RunSpec` and hand back its rows as batches
+finish, in completion order. A worker imports the system once (its first batch) and keeps it;
+a run that raises becomes a failed row with its traceback, never a lost campaign.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from .core.scenario_file import RunSpec
+from .core.systems import get_system
+
+
+def execute(system_name: str, runs: Sequence[RunSpec]) -> list[dict]:
+    """Run one batch; every run gets exactly one row (``wall_s`` included).
+
+    A batch that raises is retried one run at a time, so only the run that raises is lost: it
+    becomes ``{'success': False, 'cause': 'error', 'traceback': ...}``.
+    """
+    system = get_system(system_name)
+    start = time.perf_counter()
+    try:
+        rows = list(system.run_batch(runs))
+    except Exception:
+        if len(runs) > 1:
+            return [row for spec in runs for row in execute(system_name, [spec])]
+        return [{'run': runs[0].index, 'success': False, 'cause': 'error',
+                 'traceback': traceback.format_exc(), 'wall_s': time.perf_counter() - start}]
+    wall = (time.perf_counter() - start) / max(1, len(runs))
+    by_run = {row['run']: row for row in rows}
+    for spec in runs:
+        by_run.setdefault(spec.index, {'run': spec.index, 'success': False, 'cause': 'error',
+                                       'traceback': f'{system_name} returned no row'})
+        by_run[spec.index].setdefault('wall_s', wall)
+    return [by_run[spec.index] for spec in runs]
+
+
+def run_local(system_name: str, batches: Sequence[Sequence[RunSpec]],
+              workers: int) -> Iterator[list[dict]]:
+    """Batches on ``workers`` local processes (at most ``workers`` batches in flight)."""
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        pending = iter(batches)
+        running = set()
+        try:
+            while True:
+                while len(running) < workers and (batch := next(pending, None)) is not None:
+                    running.add(pool.submit(execute, system_name, batch))
+                if not running:
+                    return
+                finished, running = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    yield future.result()
+        except BrokenProcessPool:
+            raise RuntimeError('a worker process died (killed, or crashed in native code); '
+                               'finished runs are saved: continue with --resume') from None
+        finally:
+            for future in running:
+                future.cancel()
+
+
+def run_ray(system_name: str, batches: Sequence[Sequence[RunSpec]],
+            address: str) -> Iterator[list[dict]]:
+    """Batches as Ray tasks on the cluster at ``address`` (``auto``: the running one, or the
+    instance this process already started with ``ray.init``); one CPU per task."""
+    import ray  # only campaigns that ask for a cluster pay for importing Ray
+    if not ray.is_initialized():
+        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    task = ray.remote(num_cpus=1)(execute)
+    running = [task.remote(system_name, batch) for batch in batches]
+    try:
+        while running:
+            finished, running = ray.wait(running, num_returns=1)
+            yield ray.get(finished[0])
+    finally:
+        for ref in running:
+            ray.cancel(ref)
