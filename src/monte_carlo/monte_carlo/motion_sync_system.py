@@ -80,11 +80,11 @@ def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
     """The file's ``guidance`` (classical, ppo or a policy file) applied to ``setup``."""
     if guidance == 'classical':
         return setup
-    from drl_guidance.core.episode_setup import select_guidance  # torch only for policies
     try:
+        from drl_guidance.core.episode_setup import select_guidance  # torch: policies only
         return select_guidance(setup, guidance)
-    except (OSError, RuntimeError) as exc:
-        raise ValueError(f'guidance: cannot load {guidance!r}: {exc}') from None
+    except (ImportError, OSError, RuntimeError, ValueError) as exc:
+        raise ValueError(f'guidance: cannot use {guidance!r}: {exc}') from None
 
 
 def run_setup(spec: RunSpec, scenario: MotionSyncScenario) -> EpisodeSetup:

@@ -3,7 +3,7 @@
 # per joint: joint 1 here, the others with --set, e.g.
 #   spacegnc mc joint_failure --set 'locks=[{joint: 3}]' --out results/mc/joint_failure_3
 system: motion_sync
-description: paper 002, one locked joint (joint 1; --set 'locks=[{joint: N}]' for joint N)
+description: "paper 002, one locked joint (joint 1 here; --set 'locks=[{joint: N}]' for joint N)"
 guidance: classical
 seed: 0
 runs: 200
