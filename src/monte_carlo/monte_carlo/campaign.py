@@ -78,6 +78,7 @@ class Options:
     :param backend: ``inproc`` or ``ros``.  :param workers: local processes.
     :param ray: Ray address (``auto``) instead of local workers.
     :param record: record the first ``record`` runs (ros backend; -1: all).
+    :param report: write the report at the end (benchmarks time the runs alone).
     """
 
     runs: int
@@ -88,6 +89,7 @@ class Options:
     resume: bool = False
     only: int | None = None
     progress: bool = True
+    report: bool = True
 
 
 def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
@@ -126,7 +128,8 @@ def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
     else:
         results = run_local(campaign.system, batches, max(1, min(options.workers, len(batches))))
     _run(store, {spec.index: spec for spec in specs}, results, options.progress)
-    write_report(out)
+    if options.report:
+        write_report(out)
     successes = sum(row['success'] == 'True' for row in store.rows)
     return success_rate(successes, len(store.rows))
 
