@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib
 import os
 import sys
 import time
@@ -29,6 +30,9 @@ from .bags.commands import bag_info, bag_play
 from .core.episode import EpisodeResult, run_episode
 from .figures import plot_ee_errors
 from .graph import EPISODE_NODES, EpisodeGraph, executable, write_episode_file
+
+#: Modules with ``register(subparsers)`` adding one ``spacegnc train SYSTEM`` each.
+TRAINERS = ('drl_guidance.training.command', 'multi_agent_docking.training')
 
 
 def _scenario(args: argparse.Namespace) -> MotionSyncScenario:
@@ -135,6 +139,14 @@ def build_parser() -> argparse.ArgumentParser:
     launch.add_argument('--write-only', action='store_true',
                         help='only write OUT/episode.yaml (for ros2 launch or docker compose)')
     launch.set_defaults(handler=_launch)
+    train = commands.add_parser('train', help='train a policy (progress, checkpoints, resume)')
+    trainers = train.add_subparsers(dest='system', required=True, metavar='SYSTEM')
+    for module in TRAINERS:
+        try:
+            importlib.import_module(module).register(trainers)
+        except ModuleNotFoundError as exc:   # a system whose package is not installed here
+            if exc.name != module.split('.')[0]:
+                raise
     run = commands.add_parser('run', help='run one node of the workspace, like ros2 run')
     run.add_argument('package')
     run.add_argument('executable')

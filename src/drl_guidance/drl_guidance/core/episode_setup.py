@@ -8,7 +8,8 @@ the nodes read from the episode file, so both compositions start from identical 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 from ctc_controller.core.ctc import ControllerSetup
@@ -16,21 +17,26 @@ from navigation.core.measurement import NavigationSetup
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.plant import PlantSetup
-from space_manipulator_dynamics.core.validation import require_choice, require_positive
+from space_manipulator_dynamics.core.validation import (
+    require,
+    require_choice,
+    require_positive,
+)
 from target_sim.core.setup import TargetSetup
 
 from .classical import DlsConfig, DlsGuidance
 from .nav_state import NavState
 from .task import Thresholds
 
-GUIDANCE_KINDS = ('dls',)
+GUIDANCE_KINDS = ('dls', 'policy')
 
 
 @dataclass(frozen=True)
 class GuidanceSetup:
     """What the ``guidance`` node needs.
 
-    :param kind: ``dls`` (the classical baseline).
+    :param kind: ``dls`` (the classical baseline) or ``policy`` (a learned policy file).
+    :param policy_file: the policy file of kind ``policy``.
     :param period: guidance sample time, s (papers: 0.3).
     :param dls: the baseline's settings.
     :param nominal_joints: (n,) null-space target, rad.
@@ -38,6 +44,7 @@ class GuidanceSetup:
     """
 
     kind: str = 'dls'
+    policy_file: str = ''
     period: float = 0.3
     dls: DlsConfig = field(default_factory=DlsConfig)
     nominal_joints: tuple[float, ...] = ()
@@ -46,10 +53,30 @@ class GuidanceSetup:
     def __post_init__(self) -> None:
         require_choice('kind', self.kind, GUIDANCE_KINDS)
         require_positive('period', self.period)
+        require(self.kind != 'policy' or bool(self.policy_file), 'policy_file',
+                'kind policy needs a policy file')
 
     def build(self) -> Callable[[NavState], NDArray[np.float64]]:
+        """A fresh guidance law (the learned ones keep state: build one per episode)."""
+        if self.kind == 'policy':
+            from .policy import PolicyGuidance, load_policy  # torch only where it is used
+            return PolicyGuidance(load_policy(self.policy_file), self.dls.model)
         return DlsGuidance(self.dls, np.array(self.nominal_joints) if self.nominal_joints
                            else None)
+
+
+def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
+    """``setup`` with the guidance law named by ``guidance``.
+
+    ``classical`` (damped least squares), ``ppo`` (the policy shipped with the package) or the
+    path of a policy file; a policy is loaded once here, so a bad file fails before any episode.
+    """
+    if guidance == 'classical':
+        return replace(setup, kind='dls', policy_file='')
+    from .policy import SHIPPED_POLICY, load_policy
+    path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
+    load_policy(path)
+    return replace(setup, kind='policy', policy_file=str(path))
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,1 @@
+"""Training the motion-synchronisation policy: PPO (SB3) after an imitation warm start."""

@@ -1,0 +1,125 @@
+"""Policy files: round trip, every kind of bad file named, and the same actions in and out of
+the Gymnasium env."""
+
+from __future__ import annotations
+
+import pickle
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import torch
+from drl_guidance.core.episode_setup import GuidanceSetup, select_guidance
+from drl_guidance.core.motion_sync import MotionSyncScenario, MotionSyncSim
+from drl_guidance.core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE
+from drl_guidance.core.policy import ActorNetwork, load_policy, save_policy
+from drl_guidance.env import MotionSyncEnv
+
+META = {'observation_size': OBSERVATION_SIZE, 'action_size': 7, 'hidden': [16, 16],
+        'activation': 'tanh', 'max_joint_rate': MAX_JOINT_RATE}
+
+
+def _actor(seed: int = 0) -> ActorNetwork:
+    torch.manual_seed(seed)
+    return ActorNetwork(OBSERVATION_SIZE, 7, [16, 16])
+
+
+@pytest.fixture
+def policy_file(tmp_path):
+    return save_policy(tmp_path / 'p.pt', _actor().state_dict(), {**META, 'seed': 3})
+
+
+def test_round_trip_keeps_weights_and_metadata(policy_file):
+    policy = load_policy(policy_file)
+    assert policy.meta['seed'] == 3
+    reference = _actor()
+    for key, value in reference.state_dict().items():
+        assert torch.equal(policy.actor.state_dict()[key], value)
+    obs = np.linspace(-1, 1, OBSERVATION_SIZE).astype(np.float32)
+    expected = np.clip(reference(torch.as_tensor(obs)[None])[0].detach().numpy(), -1, 1)
+    np.testing.assert_array_equal(policy.act(obs), expected.astype(np.float64))
+
+
+def _write(path, data):
+    torch.save(data, path)
+    return path
+
+
+class _Code:
+    """Not plain data: a weights-only load must refuse to run it."""
+
+
+@pytest.mark.parametrize(('make', 'message'), [
+    (lambda p: p / 'absent.pt', 'no such file'),
+    (lambda p: (p / 'text.pt').write_text('not a policy') and p / 'text.pt',
+     'not a weights-only torch file'),
+    (lambda p: _write(p / 'code.pt', {'format': 'spacegnc-policy/1', 'x': _Code()}),
+     'not a weights-only torch file'),
+    (lambda p: _write(p / 'fmt.pt', {'format': 'other', 'meta': META, 'actor': {}}),
+     "format is not 'spacegnc-policy/1'"),
+    (lambda p: _write(p / 'nometa.pt', {'format': 'spacegnc-policy/1',
+                                        'meta': {k: v for k, v in META.items()
+                                                 if k != 'hidden'},
+                                        'actor': _actor().state_dict()}),
+     'meta.hidden is missing'),
+    (lambda p: _write(p / 'obs.pt', {'format': 'spacegnc-policy/1',
+                                     'meta': {**META, 'observation_size': 26},
+                                     'actor': _actor().state_dict()}),
+     'meta.observation_size is 26'),
+    (lambda p: _write(p / 'shape.pt', {'format': 'spacegnc-policy/1',
+                                       'meta': {**META, 'hidden': [32, 16]},
+                                       'actor': _actor().state_dict()}),
+     'actor weights do not fit meta.hidden'),
+    (lambda p: _write(p / 'nan.pt', {'format': 'spacegnc-policy/1', 'meta': META,
+                                     'actor': {k: v * float('nan')
+                                               for k, v in _actor().state_dict().items()}}),
+     'NaN or Inf'),
+])
+def test_a_bad_policy_file_is_one_error_naming_what_is_wrong(tmp_path, make, message):
+    path = make(tmp_path)
+    with pytest.raises(ValueError, match='policy_file') as error:
+        load_policy(path)
+    assert message in str(error.value)
+
+
+def test_pickled_code_never_runs(tmp_path):
+    path = tmp_path / 'evil.pt'
+    path.write_bytes(pickle.dumps(_Code()))
+    with pytest.raises(ValueError, match='not a weights-only torch file'):
+        load_policy(path)
+
+
+def test_select_guidance_names_classical_a_file_and_fails_early(policy_file, tmp_path):
+    setup = GuidanceSetup()
+    assert select_guidance(setup, 'classical').kind == 'dls'
+    chosen = select_guidance(setup, str(policy_file))
+    assert (chosen.kind, chosen.policy_file) == ('policy', str(policy_file))
+    with pytest.raises(ValueError, match='no such file'):
+        select_guidance(setup, str(tmp_path / 'missing.pt'))
+    with pytest.raises(ValueError, match='policy_file'):
+        GuidanceSetup(kind='policy')
+
+
+def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file):
+    """The deployed callable and the training env see the same observations and command the
+    same rates, so an in-process episode with the policy is the env's episode."""
+    scenario = replace(MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.1, -0.05, 0.02),
+                                          joint_offsets_deg=(5, -4, 3, 2, -6, 1, 4)),
+                       duration=3.0)
+    policy = load_policy(policy_file)
+    env = MotionSyncEnv()
+    obs, _ = env.reset(options={'scenario': scenario})
+    env_errors = []
+    done = False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy.act(obs).astype(np.float32))
+        env_errors.append(info['errors'])
+        done = terminated or truncated
+    sim = MotionSyncSim(scenario)
+    guidance = select_guidance(sim.setup.guidance, str(policy_file)).build()
+    errors = []
+    while not sim.done:
+        errors.append(sim.step(guidance(sim.nav_state()))[-1][1])
+    assert len(errors) == len(env_errors) == 10
+    for a, b in zip(errors, env_errors, strict=True):
+        np.testing.assert_allclose(np.array(a), np.array(b), rtol=0, atol=1e-12)
