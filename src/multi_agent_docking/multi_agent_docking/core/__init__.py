@@ -1,0 +1,1 @@
+"""Pure cores of multi-agent docking: no ROS imports."""
