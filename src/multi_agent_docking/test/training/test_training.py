@@ -1,0 +1,51 @@
+"""A tiny MAPPO run executes, checkpoints, resumes and exports loadable actors."""
+
+import csv
+
+import torch
+from multi_agent_docking.core.config import TaskConfig, stage_at
+from multi_agent_docking.core.policy import PolicyController, load_actor
+from multi_agent_docking.env import DockingEnv
+from multi_agent_docking.training import TrainConfig, build_networks, export_actors, train
+
+TINY = dict(envs=8, steps_per_update=16, epochs=1, minibatch=64, eval_every=1, eval_episodes=4,
+            bc_steps=5)
+
+
+def _rows(path):
+    with path.open() as stream:
+        return list(csv.DictReader(stream))
+
+
+def test_tiny_run_checkpoints_and_resumes(tmp_path):
+    folder = train(TrainConfig(frames=256, **TINY), tmp_path, progress=False)
+    first = _rows(tmp_path / 'log.csv')
+    assert [r['frames'] for r in first] == ['128', '256']
+    assert (tmp_path / 'checkpoint.pt').is_file() and (folder / 'curve.png').is_file()
+    actors = [load_actor(folder / f'actor_{i}.pt') for i in range(3)]
+    train(TrainConfig(frames=384, **TINY), tmp_path, resume=True, progress=False)
+    resumed = _rows(tmp_path / 'log.csv')
+    assert [r['update'] for r in resumed] == ['1', '2', '3']
+    assert resumed[:2] == first
+    state = torch.load(tmp_path / 'checkpoint.pt', weights_only=True)
+    assert state['frames'] == 384
+    changed = [load_actor(folder / f'actor_{i}.pt') for i in range(3)]
+    assert any(not torch.equal(a[0].weight, b[0].weight)
+               for a, b in zip(actors, changed, strict=True))
+
+
+def test_exported_actors_act_as_the_trained_distribution_centre():
+    policy, _ = build_networks()
+    env = DockingEnv(5, TaskConfig(), stage_at(0.0).reward, 0)
+    td = env.reset()
+    with torch.no_grad():
+        out = policy.module[0](td.clone())
+    expected = torch.tanh(out['agents', 'loc'])
+    actions = PolicyController(export_actors(policy))(td['agents', 'observation'])
+    torch.testing.assert_close(actions, expected)
+
+
+def test_actors_are_not_shared():
+    policy, _ = build_networks()
+    a, b, _ = export_actors(policy)
+    assert not torch.equal(a[0].weight, b[0].weight)
