@@ -2,3 +2,5 @@
 /**:
   ros__parameters:
     episode_file: ''
+    # a policy file to act with instead of the episode file's guidance ('ppo': the shipped one)
+    policy_file: ''

@@ -1,7 +1,9 @@
 """guidance: desired arm joint rates every guidance period, as controller set-point segments.
 
-Lockstep: at every guidance tick k (a multiple of the period) it waits for the navigation
-states of the servicer and the target stamped k, runs the guidance core on them and publishes
+The guidance law is the episode file's (classical, or a policy file), or the policy file named
+by the ``policy_file`` parameter; a policy acts with its mean action. Lockstep: at every guidance
+tick k (a multiple of the period) it waits for the navigation states of the servicer and the
+target stamped k, runs the guidance core on them and publishes
 the set-point segment starting at k on ``guidance/setpoint``.
 """
 
@@ -32,12 +34,14 @@ from space_manipulator_dynamics.ros.stamp_filter import subscribe_by_stamp
 from target_sim.core.setup import goal_twist
 from trajectory_msgs.msg import JointTrajectory
 
-from .core.episode_setup import GuidanceSetup
+from .core.episode_setup import GuidanceSetup, select_guidance
 from .core.nav_state import NavState
 from .core.rates import RateIntegrator
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
+    Param('policy_file', '', "act with this policy file instead of the episode file's "
+          "guidance law ('ppo': the policy shipped with drl_guidance; '': keep it)"),
 )
 
 
@@ -48,7 +52,11 @@ class GuidanceNode(Node):
         super().__init__('guidance')
         params = declare(self, PARAMS)
         setup = load_section(params['episode_file'], 'guidance', GuidanceSetup)
-        self._guidance = setup.build()
+        if params['policy_file']:
+            setup = select_guidance(setup, params['policy_file'])
+        self._guidance = setup.build()     # a bad policy file stops here, exit code 2
+        if setup.kind == 'policy':
+            self.get_logger().info(f'acting with the policy {setup.policy_file}')
         self._names = self._guidance.servicer.joint_names
         self._rates = RateIntegrator(setup.arm_q0, setup.period)
         self._period_ns = round(setup.period * 1e9)
