@@ -70,7 +70,10 @@ def run_ray(system_name: str, batches: Sequence[Sequence[RunSpec]],
     instance this process already started with ``ray.init``); one CPU per task."""
     import ray  # only campaigns that ask for a cluster pay for importing Ray
     if not ray.is_initialized():
-        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        try:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as exc:
+            raise ValueError(f'ray: cannot join the cluster at {address!r}: {exc}') from None
     task = ray.remote(num_cpus=1)(execute)
     running = [task.remote(system_name, batch) for batch in batches]
     try:

@@ -75,11 +75,11 @@ def test_the_default_draw_is_paper_000s_and_the_file_wins_over_it():
 
 
 def test_every_shipped_scenario_loads_and_the_joint_failure_one_locks_a_joint():
-    names = shipped_scenarios()
-    assert {'motion_sync', 'motion_sync_omega_err', 'motion_sync_target_radius',
-            'joint_failure'} <= set(names)
+    names = ('motion_sync', 'motion_sync_omega_err', 'motion_sync_target_radius',
+             'joint_failure')
+    assert set(names) <= set(shipped_scenarios())
     for name in names:
-        load_campaign(name)
+        assert load_campaign(name).system == 'motion_sync'
     failure = load_campaign('joint_failure', values={'locks': [{'joint': 3}]})
     assert scenario_of(run_spec(failure, 0)).locks[0].joint == 3
     radius = scenario_of(run_spec(load_campaign('motion_sync_target_radius'), 0)).target.radius
