@@ -20,6 +20,7 @@ whichever batch it runs in and configurations compare on common random numbers.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,11 +92,14 @@ def draw_episode_noise(rng: np.random.Generator, steps: int) -> EpisodeNoise:
 
 
 class CommLink:
-    """The links of ``E`` episodes: call :meth:`transmit` once per control step."""
+    """The links of ``E`` episodes: :meth:`push` every sub-step's states into the delay
+    buffer, :meth:`receive` once per control step."""
 
-    def __init__(self, cfg: CommConfig, episodes: int, dtype: torch.dtype = torch.float64
-                 ) -> None:
+    def __init__(self, cfg: CommConfig, episodes: int, dt: float,
+                 dtype: torch.dtype = torch.float64) -> None:
+        """:param dt: sub-step of the pushed states, s (sets the buffer length)."""
         self.cfg = cfg
+        self._buffer: deque[torch.Tensor] = deque(maxlen=cfg.delay_substeps(dt) + 1)
         self._sigma = torch.tensor((cfg.position_sigma,) * 2 + (cfg.velocity_sigma,) * 2,
                                    dtype=dtype)
         self._quant = torch.tensor((cfg.position_quantization,) * 2
@@ -105,15 +109,19 @@ class CommLink:
         self._receiver = torch.tensor([i for i, _ in LINKS])
         self._sender = torch.tensor([j for _, j in LINKS])
 
-    def transmit(self, sent: torch.Tensor, normal: torch.Tensor, uniform: torch.Tensor
-                 ) -> tuple[torch.Tensor, torch.Tensor]:
-        """What every receiver holds of every sender after this step.
+    def push(self, position: torch.Tensor, velocity: torch.Tensor) -> None:
+        """The agents' true states ``(E, N, 2)`` of one sub-step (or of the start)."""
+        self._buffer.append(torch.cat((position, velocity), -1))
 
-        :param sent: delayed sender states ``(E, N, 4)`` (position, velocity).
+    def receive(self, normal: torch.Tensor, uniform: torch.Tensor
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+        """What every receiver holds of every sender this control step.
+
         :param normal: ``(E, links, 8)``; :param uniform: ``(E, links)`` of this step.
         :returns: heard positions and velocities ``(E, N, N, 2)``, ``[e, i, j]`` = i's of j
             (the diagonal holds the agent's own true state).
         """
+        sent = self._buffer[0]          # delay s old, or the oldest while the buffer fills
         x = sent[:, self._sender]
         m = x + self._bias + self._sigma * normal[..., :4]
         quant = self._quant > 0

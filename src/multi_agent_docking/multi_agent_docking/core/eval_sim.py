@@ -15,12 +15,14 @@ verdict is success or timeout on docking alone.
 
 Fuel per agent: ``sum_k (|f_x| + |f_y|) period`` of the commanded force until it docks or the
 episode ends (Table XII).
+
+:class:`EvalPlant` is the plant alone, one control step at a time (the docking plant node runs
+it for one episode); :func:`simulate` closes the loop with the links and a controller.
 """
 
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -57,77 +59,120 @@ class Outcome:
     trajectory: torch.Tensor | None = None
 
 
+class EvalPlant:
+    """``E`` episodes' chasers and target, stepped one control period at a time (float64).
+
+    :param on_substep: called with (position, velocity) ``(E, N, 2)`` after every sub-step
+        (the communication link's delay buffer listens here).
+    """
+
+    def __init__(self, init: InitialState, task: TaskConfig, stop_on_collision: bool = True,
+                 on_substep: Callable[[torch.Tensor, torch.Tensor], None] | None = None
+                 ) -> None:
+        f64 = torch.float64
+        self.task, self.stop_on_collision = task, stop_on_collision
+        self._on_substep = on_substep
+        self.position = torch.from_numpy(init.position).to(f64)
+        self.velocity = torch.from_numpy(init.velocity).to(f64)
+        self.theta = torch.from_numpy(init.theta).to(f64)
+        self.rate = torch.from_numpy(init.rate).to(f64)
+        self.mass = torch.from_numpy(init.mass).to(f64)
+        self.spin = torch.from_numpy(init.spin).to(f64)
+        e = len(init)
+        self.k = 0
+        self.theta_t = torch.zeros(e, dtype=f64)
+        self.docked = torch.zeros_like(self.theta, dtype=torch.bool)
+        self.done = torch.zeros(e, dtype=torch.bool)
+        self.cause = torch.zeros(e, dtype=torch.long)
+        self.fuel = torch.zeros_like(self.theta)
+        self.dock_time = torch.full((e,), math.nan, dtype=f64)
+        self.min_distance = min_pair_distance(self.position)
+        self.inter_collision = self.min_distance < task.inter_collision
+        self._limits = torch.tensor((task.max_force, task.max_force, task.max_torque),
+                                    dtype=f64)
+
+    @property
+    def finished(self) -> bool:
+        return self.k >= self.task.steps or bool(self.done.all())
+
+    def ports(self) -> tuple[torch.Tensor, torch.Tensor]:
+        return ports(self.theta_t, self.spin)
+
+    def step(self, action: torch.Tensor) -> None:
+        """Hold the normalised actions ``(E, N, 3)`` (clipped to [-1, 1]) for one period."""
+        task, dt = self.task, self.task.dt
+        live = ~self.docked & ~self.done[:, None]
+        command = action.to(torch.float64).clamp(-1.0, 1.0) * self._limits * live[..., None]
+        self.fuel += command[..., :2].abs().sum(-1) * task.period
+        accel = command[..., :2] / self.mass[..., None]
+        alpha = command[..., 2] / (self.mass * task.side ** 2 / 6.0)
+        for s in range(task.substeps):
+            self.position = self.position + self.velocity * dt + 0.5 * accel * dt * dt
+            self.velocity = self.velocity + accel * dt
+            self.theta = self.theta + self.rate * dt + 0.5 * alpha * dt * dt
+            self.rate = self.rate + alpha * dt
+            self.theta_t = self.theta_t + self.spin * dt
+            self._dock()
+            accel = accel * ~self.docked[..., None]
+            alpha = alpha * ~self.docked
+            self._judge(self.k * task.period + (s + 1) * dt)
+            if self._on_substep is not None:
+                self._on_substep(self.position, self.velocity)
+        self.k += 1
+
+    def _dock(self) -> None:
+        """Table I for the undocked; the docked sit on their ports, turning with the target."""
+        port_p, port_v = self.ports()
+        self.docked |= ~self.done[:, None] & docking_ok(
+            self.position, self.velocity, self.theta, port_p, port_v, self.theta_t, self.task)
+        d = self.docked
+        self.position = torch.where(d[..., None], port_p, self.position)
+        self.velocity = torch.where(d[..., None], port_v, self.velocity)
+        self.theta = torch.where(d, self.theta_t[:, None].expand_as(self.theta), self.theta)
+        self.rate = torch.where(d, self.spin[:, None].expand_as(self.rate), self.rate)
+
+    def _judge(self, t: float) -> None:
+        """Collisions, docking and the minimum distance after a sub-step ending at ``t``."""
+        done = self.done
+        distance = min_pair_distance(self.position)
+        self.min_distance = torch.where(done, self.min_distance,
+                                        torch.minimum(self.min_distance, distance))
+        close = ~done & (distance < self.task.inter_collision)
+        self.inter_collision |= close
+        centre = torch.linalg.vector_norm(self.position, dim=-1)
+        hit_target = ~done & (~self.docked & (centre < self.task.target_collision)).any(-1)
+        all_docked = ~done & self.docked.all(-1)
+        if self.stop_on_collision:
+            for flag, code in ((close, 1), (hit_target, 2)):
+                self.cause = torch.where(flag & (self.cause == 0), code, self.cause)
+                self.done |= flag
+        self.dock_time = torch.where(all_docked, t, self.dock_time)
+        self.done |= all_docked
+
+    def outcome(self, trajectory: torch.Tensor | None = None) -> Outcome:
+        cause = torch.where(~self.done, 3, self.cause)
+        return Outcome(self.done & (cause == 0), cause, self.min_distance, self.fuel,
+                       self.dock_time, self.inter_collision, self.docked, trajectory)
+
+
 def simulate(controller: Controller, init: InitialState, noise: EpisodeNoise, task: TaskConfig,
              comm: CommConfig, stop_on_collision: bool = True, record: bool = False) -> Outcome:
     """Run ``len(init)`` episodes to their verdicts."""
-    f64 = torch.float64
-    position = torch.from_numpy(init.position).to(f64)
-    velocity = torch.from_numpy(init.velocity).to(f64)
-    theta, rate = torch.from_numpy(init.theta).to(f64), torch.from_numpy(init.rate).to(f64)
-    mass, spin = torch.from_numpy(init.mass).to(f64), torch.from_numpy(init.spin).to(f64)
-    inertia = mass * task.side ** 2 / 6.0
-    e = len(init)
-    theta_t = torch.zeros(e, dtype=f64)
-    docked = torch.zeros_like(theta, dtype=torch.bool)
-    done = torch.zeros(e, dtype=torch.bool)
-    cause = torch.zeros(e, dtype=torch.long)
-    fuel = torch.zeros_like(theta)
-    dock_time = torch.full((e,), math.nan, dtype=f64)
-    min_distance = min_pair_distance(position)
-    inter_collision = min_distance < task.inter_collision
-    limits = torch.tensor((task.max_force, task.max_force, task.max_torque), dtype=f64)
-    link = CommLink(comm, e)
-    buffer: deque[torch.Tensor] = deque([torch.cat((position, velocity), -1)],
-                                        maxlen=comm.delay_substeps(task.dt) + 1)
-    dt = task.dt
-    path = [position.clone()] if record else []
-    for k in range(task.steps):
-        port_p, port_v = ports(theta_t, spin)
-        heard_p, heard_v = link.transmit(buffer[0], noise.normal[:, k], noise.uniform[:, k])
-        obs = build_observation(position, velocity, theta, rate, port_p, port_v, theta_t,
-                                heard_p, heard_v, noise.eps[:, k])
+    link = CommLink(comm, len(init), task.dt)
+    plant = EvalPlant(init, task, stop_on_collision, on_substep=link.push)
+    link.push(plant.position, plant.velocity)
+    path = [plant.position.clone()] if record else []
+    while not plant.finished:
+        k = plant.k
+        heard_p, heard_v = link.receive(noise.normal[:, k], noise.uniform[:, k])
+        port_p, port_v = plant.ports()
+        obs = build_observation(plant.position, plant.velocity, plant.theta, plant.rate,
+                                port_p, port_v, plant.theta_t, heard_p, heard_v,
+                                noise.eps[:, k])
         with torch.no_grad():
-            action = controller(obs).to(f64).clamp(-1.0, 1.0)
-        live = ~docked & ~done[:, None]
-        command = action * limits * live[..., None]
-        fuel += command[..., :2].abs().sum(-1) * task.period
-        accel = command[..., :2] / mass[..., None]
-        alpha = command[..., 2] / inertia
-        for s in range(task.substeps):
-            position = position + velocity * dt + 0.5 * accel * dt * dt
-            velocity = velocity + accel * dt
-            theta = theta + rate * dt + 0.5 * alpha * dt * dt
-            rate = rate + alpha * dt
-            theta_t = theta_t + spin * dt
-            port_p, port_v = ports(theta_t, spin)
-            newly = ~docked & ~done[:, None] & docking_ok(position, velocity, theta, port_p,
-                                                          port_v, theta_t, task)
-            docked |= newly
-            d = docked
-            position = torch.where(d[..., None], port_p, position)
-            velocity = torch.where(d[..., None], port_v, velocity)
-            theta = torch.where(d, theta_t[:, None].expand_as(theta), theta)
-            rate = torch.where(d, spin[:, None].expand_as(rate), rate)
-            accel = accel * ~d[..., None]
-            alpha = alpha * ~d
-            buffer.append(torch.cat((position, velocity), -1))
-            t = k * task.period + (s + 1) * dt
-            distance = min_pair_distance(position)
-            min_distance = torch.where(done, min_distance, torch.minimum(min_distance, distance))
-            close = ~done & (distance < task.inter_collision)
-            inter_collision |= close
-            centre = torch.linalg.vector_norm(position, dim=-1)
-            hit_target = ~done & (~docked & (centre < task.target_collision)).any(-1)
-            all_docked = ~done & docked.all(-1)
-            if stop_on_collision:
-                for flag, code in ((close, 1), (hit_target, 2)):
-                    cause = torch.where(flag & (cause == 0), code, cause)
-                    done |= flag
-            dock_time = torch.where(all_docked, t, dock_time)
-            done |= all_docked
+            plant.step(controller(obs))
         if record:
-            path.append(position.clone())
-    cause = torch.where(~done, 3, cause)
-    success = done & (cause == 0)
-    return Outcome(success, cause, min_distance, fuel, dock_time, inter_collision, docked,
-                   torch.stack(path, 1) if record else None)
+            path.append(plant.position.clone())
+    if record:    # an episode ended early: hold its last position to the end
+        path += [path[-1]] * (task.steps + 1 - len(path))
+    return plant.outcome(torch.stack(path, 1) if record else None)

@@ -12,13 +12,13 @@ E, STEPS = 2000, 30
 
 def _run(cfg: CommConfig, sent: torch.Tensor, seed: int = 0, steps: int = STEPS):
     """Heard positions (steps, E, links, 4) for a constant sent state."""
-    link = CommLink(cfg, E)
+    link = CommLink(cfg, E, dt=0.1)
     gen = torch.Generator().manual_seed(seed)
     out = []
     for _ in range(steps):
-        p, v = link.transmit(sent, torch.randn(E, len(LINKS), 8, generator=gen,
-                                               dtype=torch.float64),
-                             torch.rand(E, len(LINKS), generator=gen, dtype=torch.float64))
+        link.push(sent[..., :2], sent[..., 2:])
+        p, v = link.receive(torch.randn(E, len(LINKS), 8, generator=gen, dtype=torch.float64),
+                            torch.rand(E, len(LINKS), generator=gen, dtype=torch.float64))
         heard = torch.cat((p, v), -1)
         out.append(torch.stack([heard[:, i, j] for i, j in LINKS], 1))
     return torch.stack(out)
@@ -65,6 +65,17 @@ def test_dropout_holds_the_last_message_at_the_configured_rate():
     heard = _run(cfg, SENT)
     held = (heard[1:] == heard[:-1]).all(-1)
     assert float(held.double().mean()) == pytest.approx(0.1, abs=0.01)
+
+
+def test_delay_is_a_finite_buffer_of_sub_steps():
+    link = CommLink(replace(PERFECT, delay=0.2), 1, dt=0.1)
+    states = [torch.full((1, 3, 4), float(n), dtype=torch.float64) for n in range(5)]
+    heard = []
+    for state in states:
+        link.push(state[..., :2], state[..., 2:])
+        heard.append(float(link.receive(torch.zeros(1, 6, 8, dtype=torch.float64),
+                                        torch.ones(1, 6, dtype=torch.float64))[0][0, 0, 1, 0]))
+    assert heard == [0.0, 0.0, 0.0, 1.0, 2.0]     # two sub-steps late, the oldest while filling
 
 
 def test_table_x_defaults():

@@ -42,7 +42,7 @@ def test_an_episode_is_the_same_alone_and_in_a_batch():
 
 def test_the_noise_reaches_the_observation_of_the_neighbour_only():
     task = replace(TASK, steps=2)
-    init, noise = draw_episodes([5], task)
+    init, noise = draw_episodes([np.random.default_rng(5)], task)
     seen = []
 
     def spy(obs):
