@@ -105,10 +105,14 @@ class TrainingLog(BaseCallback):
         if self.recent:
             self.bar.set_postfix(episodes=self.episodes,
                                  mean_return=f'{np.mean(self.recent):.2f}', refresh=False)
+        return True
+
+    def _on_rollout_start(self) -> None:
+        """Checkpoint between an update and the next roll-out: nothing half-collected."""
         if self.num_timesteps >= self.next_checkpoint:
             self.run.checkpoint(self.model, self.episodes, self.wall())
-            self.next_checkpoint += self.run.config.checkpoint_every
-        return True
+            every = self.run.config.checkpoint_every
+            self.next_checkpoint = (self.num_timesteps // every + 1) * every
 
     def _on_training_end(self) -> None:
         self.run.checkpoint(self.model, self.episodes, self.wall())

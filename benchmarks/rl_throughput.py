@@ -1,0 +1,112 @@
+"""Throughput of learning and acting: environment steps, PPO training steps, policy inference.
+
+Prints medians over ``--repeats``:
+- MotionSync-v0 steps per second, one environment in process (one step = 0.3 s = 30 ticks);
+- the same with ``--n-envs`` environments in subprocesses (SB3 SubprocVecEnv: all cores);
+- PPO training steps per second (roll-outs and updates, the shipped config's settings);
+- the learned guidance's latency per call (observation + 3 x 300 forward pass), what the
+  guidance node spends every 0.3 s, and the classical baseline's for comparison;
+- the wall time and steps that produced the shipped policy (from its metadata).
+
+    source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/rl_throughput.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from dataclasses import replace
+
+import numpy as np
+import torch
+from drl_guidance.core.episode_setup import select_guidance
+from drl_guidance.core.motion_sync import MotionSyncSim, sample_scenario
+from drl_guidance.core.policy import SHIPPED_POLICY, load_policy
+from drl_guidance.env import MotionSyncEnv
+from drl_guidance.training.command import load_config
+from drl_guidance.training.run import make_venv, new_model
+from machine import describe
+
+
+def env_steps_per_second(steps: int) -> float:
+    env = MotionSyncEnv(duration=420.0)
+    env.reset(seed=1)
+    action = np.zeros(7, dtype=np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            env.reset()
+    return steps / (time.perf_counter() - start)
+
+
+def vec_steps_per_second(n_envs: int, steps: int) -> float:
+    venv = make_venv(replace(load_config(None), n_envs=n_envs, episode_duration=420.0))
+    venv.set_attr('enabled', False)
+    venv.reset()
+    actions = np.zeros((n_envs, 7), dtype=np.float32)
+    start = time.perf_counter()
+    for _ in range(steps // n_envs):
+        venv.step(actions)
+    rate = (steps // n_envs) * n_envs / (time.perf_counter() - start)
+    venv.close()
+    return rate
+
+
+def ppo_steps_per_second(n_envs: int, steps: int) -> float:
+    torch.set_num_threads(1)
+    config = replace(load_config(None), n_envs=n_envs)
+    venv = make_venv(config)
+    venv.set_attr('enabled', False)
+    model = new_model(config, venv)
+    model.learn(total_timesteps=config.ppo.n_steps * n_envs)       # warm-up: one update
+    start = time.perf_counter()
+    model.learn(total_timesteps=steps, reset_num_timesteps=False)
+    rate = steps / (time.perf_counter() - start)
+    venv.close()
+    return rate
+
+
+def guidance_latency_us(guidance_name: str, calls: int) -> float:
+    sim = MotionSyncSim(sample_scenario(np.random.default_rng(3)))
+    guidance = select_guidance(sim.setup.guidance, guidance_name).build()
+    nav = sim.nav_state()
+    times = []
+    for _ in range(calls):
+        start = time.perf_counter()
+        guidance(nav)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--n-envs', type=int, default=2)
+    parser.add_argument('--steps', type=int, default=2000, help='env steps per measurement')
+    parser.add_argument('--ppo-steps', type=int, default=8192)
+    args = parser.parse_args()
+    print(describe())
+    single = statistics.median(env_steps_per_second(args.steps) for _ in range(args.repeats))
+    print(f'MotionSync-v0, 1 env in process: {single:.0f} steps/s '
+          f'({single * 0.3:.0f}x real time)')
+    vec = statistics.median(vec_steps_per_second(args.n_envs, args.steps)
+                            for _ in range(args.repeats))
+    print(f'MotionSync-v0, {args.n_envs} envs in subprocesses: {vec:.0f} steps/s '
+          f'({vec / single:.2f}x one env)')
+    ppo = statistics.median(ppo_steps_per_second(args.n_envs, args.ppo_steps)
+                            for _ in range(args.repeats))
+    print(f'PPO training ({args.n_envs} envs, shipped config): {ppo:.0f} env steps/s')
+    for name in ('ppo', 'classical'):
+        print(f'guidance latency per call, {name}: '
+              f'{guidance_latency_us(name, 2000):.0f} us (median)')
+    if SHIPPED_POLICY.is_file():
+        meta = load_policy(SHIPPED_POLICY).meta
+        print(f'shipped policy: {meta["ppo_timesteps"]} PPO steps, {meta["ppo_episodes"]} '
+              f'episodes, {meta["wall_time_s"] / 60:.1f} min of training wall time '
+              f'(warm start included)')
+
+
+if __name__ == '__main__':
+    main()
