@@ -22,5 +22,8 @@ setup(
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': [
+        'docking_plant = multi_agent_docking.docking_plant_node:main',
+        'docking_guidance = multi_agent_docking.docking_guidance_node:main',
+        'comm_link = multi_agent_docking.comm_link_node:main',
     ]},
 )

@@ -79,6 +79,9 @@ def _episode(args: argparse.Namespace) -> int:
 
 
 def _launch(args: argparse.Namespace) -> int:
+    if args.scenario == 'docking':      # paper 004's graph: multi_agent_docking owns it
+        from multi_agent_docking.graph import launch
+        return launch(args)
     scenario = _scenario(args)
     setup = episode_setup(scenario)
     out = Path(args.out)
@@ -173,7 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str) -> None:
     parser.add_argument('scenario', nargs='?', default='motion_sync',
-                        help='motion_sync (randomised, paper 000) or a scenario YAML file')
+                        help='motion_sync (randomised, paper 000), a scenario YAML file, or '
+                        '(launch only) docking (paper 004, episode of --seed S)')
     parser.add_argument('--seed', type=int, default=0,
                         help='seed of the randomised initial conditions (motion_sync)')
     parser.add_argument('--omega-deg', type=float, default=1.0,

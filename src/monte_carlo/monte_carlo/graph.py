@@ -112,7 +112,10 @@ class EpisodeGraph:
         result = json.loads(result_file.read_text()) if result_file.is_file() else None
         return GraphResult(result, cause, self._logs(), time.monotonic() - start)
 
-    def _start(self, package: str, name: str, args: list[str]) -> None:
+    def _start(self, package: str, name: str, args: list[str], label: str = '') -> None:
+        """Start executable ``name`` of ``package``; ``label`` (default ``name``) names its
+        process and log when one executable runs several times (one guidance per chaser)."""
+        label = label or name
         env = {**os.environ, 'ROS_DOMAIN_ID': str(self.domain_id),
                'ROS_AUTOMATIC_DISCOVERY_RANGE': os.environ.get(
                    'ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST'),
@@ -120,8 +123,8 @@ class EpisodeGraph:
         ros_args = ['--ros-args', *args]
         if self.namespace:
             ros_args += ['-r', f'__ns:={self.namespace}']
-        log = (self.run_dir / f'{name}.log').open('w')
-        self._processes[name] = subprocess.Popen(
+        log = (self.run_dir / f'{label}.log').open('w')
+        self._processes[label] = subprocess.Popen(
             [str(executable(package, name)), *ros_args], env=env, stdout=log,
             stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
         log.close()

@@ -43,7 +43,7 @@ from torchrl.objectives import ClipPPOLoss, ValueEstimators
 from tqdm import tqdm
 
 from .core.comm import CommConfig
-from .core.config import N_AGENTS, TaskConfig, stage_at, task_for
+from .core.config import CURRICULUM, N_AGENTS, TaskConfig, stage_at, stage_for, task_for
 from .core.evaluation import evaluate
 from .core.lqr import LqrController
 from .core.observation import OBS_SIZE, STATE_SIZE
@@ -76,12 +76,22 @@ class TrainConfig:
     eval_episodes: int = 200
     init: str = 'lqr'
     bc_steps: int = 1500
+    stage_ends: tuple[int, ...] = ()   # cumulative frames ending each stage; (): paper's shares
+    learning_rates: tuple[float, ...] = ()   # one per stage; (): Table VIII's
 
     def __post_init__(self) -> None:
         for name in ('frames', 'envs', 'steps_per_update', 'epochs', 'minibatch', 'eval_every',
                      'eval_episodes'):
             if getattr(self, name) < 1:
                 raise ValueError(f'{name}: must be >= 1, got {getattr(self, name)}')
+        if self.stage_ends and (len(self.stage_ends) != len(CURRICULUM)
+                                or list(self.stage_ends) != sorted(self.stage_ends)):
+            raise ValueError(f'stage_ends: need {len(CURRICULUM)} increasing frame counts, '
+                             f'got {list(self.stage_ends)}')
+        if self.learning_rates and (len(self.learning_rates) != len(CURRICULUM)
+                                    or min(self.learning_rates) <= 0):
+            raise ValueError(f'learning_rates: need {len(CURRICULUM)} positive rates, '
+                             f'got {list(self.learning_rates)}')
         if self.init not in ('lqr', 'random'):
             raise ValueError(f"init: must be 'lqr' or 'random', got {self.init!r}")
 
@@ -216,8 +226,8 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         loss = clone_lqr(policy, task, cfg)
         wall = time.perf_counter() - start
         print(f'behaviour cloning of the LQR: loss {loss:.4f} in {wall:.1f} s')
-    env = DockingEnv(cfg.envs, task_for(stage_at(frames / cfg.frames), task),
-                     stage_at(frames / cfg.frames).reward, cfg.seed + 1000 * update)
+    stage = stage_for(frames, cfg.frames, cfg.stage_ends)
+    env = DockingEnv(cfg.envs, task_for(stage, task), stage.reward, cfg.seed + 1000 * update)
     collector = Collector(env, policy, frames_per_batch=cfg.frames_per_update, total_frames=-1,
                           auto_register_policy_transforms=False)
     running = torch.zeros(cfg.envs)
@@ -226,10 +236,12 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     batches = iter(collector)
     while update < cfg.updates:
         start = time.perf_counter()
-        stage = stage_at(frames / cfg.frames)
+        stage = stage_for(frames, cfg.frames, cfg.stage_ends)
         env.sim.configure(task_for(stage, task), stage.reward)
+        lr = (cfg.learning_rates[stage.number - 1] if cfg.learning_rates
+              else stage.learning_rate)
         for group in optimiser.param_groups:
-            group['lr'] = stage.learning_rate
+            group['lr'] = lr
         data = next(batches)
         episodes = _episode_stats(data, running)
         _per_agent_flags(data)
@@ -249,7 +261,7 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         update += 1
         frames += data.numel()
         row = {'update': update, 'frames': frames, 'stage': stage.number,
-               'lr': stage.learning_rate, **episodes, 'eval_reward': '', 'eval_success': ''}
+               'lr': lr, **episodes, 'eval_reward': '', 'eval_success': ''}
         if update % cfg.eval_every == 0 or update == cfg.updates:
             controller = PolicyController(export_actors(policy))
             row['eval_reward'] = evaluation_reward(controller, task, cfg.eval_episodes,
@@ -352,7 +364,10 @@ def _number(text: str) -> int | float | str:
 
 # --- the command ----------------------------------------------------------------------------
 def _handler(args: argparse.Namespace) -> int:
-    cfg = TrainConfig(frames=args.frames, seed=args.seed, envs=args.envs, init=args.init)
+    ends = tuple(int(x) for x in args.stage_ends.split(',')) if args.stage_ends else ()
+    rates = tuple(float(x) for x in args.learning_rates.split(',')) if args.learning_rates else ()
+    cfg = TrainConfig(frames=args.frames, seed=args.seed, envs=args.envs, init=args.init,
+                      stage_ends=ends, learning_rates=rates)
     folder = train(cfg, Path(args.out), resume=args.resume)
     print(f'actors, policy.yaml and curve.png in {folder}')
     return 0
@@ -368,6 +383,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help='parallel environments (default 400)')
     parser.add_argument('--init', choices=('lqr', 'random'), default='lqr',
                         help='actor initialisation: behaviour cloning of the LQR, or random')
+    parser.add_argument('--stage-ends', default='', metavar='F1,F2,F3,F4',
+                        help='cumulative frames ending each curriculum stage (default: the '
+                        "paper's shares of --frames)")
+    parser.add_argument('--learning-rates', default='', metavar='A1,A2,A3,A4',
+                        help="learning rate of each stage (default: Table VIII's)")
     parser.add_argument('--resume', action='store_true', help='continue from OUT/checkpoint.pt')
     parser.add_argument('--out', default='results/train/docking',
                         help='folder for the log, checkpoint and exported actors')

@@ -167,6 +167,15 @@ def stage_at(fraction: float) -> Stage:
     return next((s for s in CURRICULUM if fraction < s.end_fraction), CURRICULUM[-1])
 
 
+def stage_for(frames: int, total: int, ends: tuple[int, ...] = ()) -> Stage:
+    """The stage in force after ``frames`` of ``total``: at the paper's proportions, or at
+    explicit cumulative stage ``ends`` (one per stage) when given."""
+    if not ends:
+        return stage_at(frames / total)
+    return next((s for s, end in zip(CURRICULUM, ends, strict=True) if frames < end),
+                CURRICULUM[-1])
+
+
 def task_for(stage: Stage, task: TaskConfig | None = None) -> TaskConfig:
     """``task`` with the stage's initial-velocity range."""
     return replace(task or TaskConfig(), speed_range=stage.speed_range)

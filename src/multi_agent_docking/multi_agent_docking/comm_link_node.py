@@ -1,0 +1,84 @@
+"""comm_link: what each chaser hears of the others, through Table X (:mod:`.core.comm`).
+
+Buffers the chasers' sub-step states (``docking/chaser_<i>/odom``) and, at each control step
+``k`` (once all three states stamped ``k`` are in), publishes on
+``docking/chaser_<i>/heard/chaser_<j>`` what ``i`` holds of ``j``: delayed, noisy, biased,
+quantised, or the last message on a dropout. The noise is the episode's own draw, so the
+graph hears exactly what the in-process evaluation does. Bad states are rejected and counted.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from space_manipulator_dynamics.ros.conversions import MessageRejected, ns_from_stamp
+from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.node_main import run
+from space_manipulator_dynamics.ros.params import Param, declare
+from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.rejections import Rejections
+
+from .core.comm import LINKS, CommLink
+from .core.config import N_AGENTS
+from .core.episode import DockingEpisode
+from .ros.messages import heard_topic, planar_arrays, planar_msg, state_topic
+
+PARAMS = (Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),)
+NS = 1_000_000_000
+
+
+class CommLinkNode(Node):
+    """The six inter-agent links of one episode."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('comm_link', **kwargs)
+        params = declare(self, PARAMS)
+        episode = load_section(params['episode_file'], 'docking', DockingEpisode)
+        _, self._noise = episode.draws()
+        task = episode.task
+        self._link = CommLink(episode.comm, 1, task.dt)
+        self._period_ns = round(task.period * NS)
+        self._pending: dict[int, dict[int, tuple[torch.Tensor, torch.Tensor]]] = {}
+        self._last_ns = -1
+        self._rejections = Rejections(self)
+        self._heard = {link: self.create_publisher(Odometry, heard_topic(*link), EPISODE_QOS)
+                       for link in LINKS}
+        for i in range(N_AGENTS):
+            self.create_subscription(Odometry, state_topic(i),
+                                     lambda msg, i=i: self._on_state(i, msg), EPISODE_QOS)
+
+    def _on_state(self, i: int, msg: Odometry) -> None:
+        topic = state_topic(i)
+        try:
+            position, velocity, _, _ = planar_arrays(msg, topic)
+            ns = ns_from_stamp(msg.header.stamp)
+            if ns <= self._last_ns:
+                raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not newer than '
+                                      f'{self._last_ns} ns')
+        except MessageRejected as exc:
+            self._rejections.reject(topic, exc)
+            return
+        sample = self._pending.setdefault(ns, {})
+        sample[i] = (torch.from_numpy(position), torch.from_numpy(velocity))
+        if len(sample) == N_AGENTS:
+            del self._pending[ns]
+            self._last_ns = ns
+            self._link.push(torch.stack([sample[j][0] for j in range(N_AGENTS)])[None],
+                            torch.stack([sample[j][1] for j in range(N_AGENTS)])[None])
+            if ns % self._period_ns == 0:
+                self._transmit(ns)
+
+    def _transmit(self, ns: int) -> None:
+        k = ns // self._period_ns
+        if k >= self._noise.normal.shape[1]:
+            return
+        heard_p, heard_v = self._link.receive(self._noise.normal[:, k], self._noise.uniform[:, k])
+        for (i, j), pub in self._heard.items():
+            pub.publish(planar_msg(ns, heard_p[0, i, j], heard_v[0, i, j]))
+
+
+def main(args=None):
+    run(CommLinkNode, 'comm_link', args)

@@ -1,0 +1,40 @@
+"""One docking episode as the ROS graph runs it: every node rebuilds it from the same file.
+
+The plant, the comm link and the guidance nodes each read the ``docking`` section of the
+episode file and draw the episode from ``np.random.default_rng(seed)`` exactly as
+:func:`.evaluation.evaluate` does (initial state, then link and observation noise), so the
+graph and the in-process evaluation run the same episode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .comm import CommConfig, EpisodeNoise
+from .config import TaskConfig
+from .evaluation import draw_episodes
+from .initial import InitialState
+
+
+@dataclass(frozen=True)
+class DockingEpisode:
+    """:param seed: the episode's seed. :param guidance: ``mappo`` (shipped actors), ``lqr``
+    or a folder of ``actor_<i>.pt``. :param stop_on_collision: see :mod:`.eval_sim`."""
+
+    seed: int = 0
+    guidance: str = 'mappo'
+    task: TaskConfig = field(default_factory=TaskConfig)
+    comm: CommConfig = field(default_factory=CommConfig)
+    stop_on_collision: bool = True
+
+    def draws(self) -> tuple[InitialState, EpisodeNoise]:
+        return draw_episodes([np.random.default_rng(self.seed)], self.task)
+
+
+@dataclass(frozen=True)
+class DockingEpisodeFile:
+    """The episode file: one ``docking`` section all nodes read."""
+
+    docking: DockingEpisode = field(default_factory=DockingEpisode)

@@ -1,0 +1,125 @@
+"""docking_guidance: one chaser's policy (its own actor file, or the LQR), decentralised.
+
+Chaser ``agent`` observes (:func:`~.core.observation.build_observation`) its own true state
+(``docking/chaser_<i>/odom`` at control steps), the target (``docking/target/odom``) and what it
+heard of the two others (``docking/chaser_<i>/heard/chaser_<j>``), with the episode's eps, and
+publishes ``docking/chaser_<i>/command`` (force N, torque N m) stamped like its inputs. The
+actor is loaded once from ``actor_<agent>.pt`` of the episode's guidance folder. Bad inputs are
+rejected and counted; nothing is published for a step until all its inputs are good.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import torch
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from space_manipulator_dynamics.ros.conversions import MessageRejected, ns_from_stamp
+from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.node_main import run
+from space_manipulator_dynamics.ros.params import Param, declare
+from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.rejections import Rejections
+
+from .campaign import shipped_policy
+from .core.config import N_AGENTS
+from .core.episode import DockingEpisode
+from .core.geometry import ports
+from .core.lqr import LqrController
+from .core.observation import build_observation
+from .core.policy import act, load_actor
+from .ros.messages import (
+    TARGET,
+    command_msg,
+    command_topic,
+    heard_topic,
+    planar_arrays,
+    state_topic,
+)
+
+PARAMS = (
+    Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
+    Param('agent', 0, 'which chaser this node guides (0, 1, 2)', 0, N_AGENTS - 1),
+)
+NS = 1_000_000_000
+
+
+class DockingGuidanceNode(Node):
+    """One chaser's decentralised guidance."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('docking_guidance', **kwargs)
+        params = declare(self, PARAMS)
+        self._agent = i = params['agent']
+        episode = load_section(params['episode_file'], 'docking', DockingEpisode)
+        _, self._noise = episode.draws()
+        task = episode.task
+        if episode.guidance == 'lqr':
+            lqr = LqrController(task)
+            self._policy = lambda obs: lqr(obs[None, None])[0, 0]
+        else:
+            folder = shipped_policy() if episode.guidance == 'mappo' else Path(episode.guidance)
+            actor = load_actor(folder / f'actor_{i}.pt')
+            self._policy = lambda obs: act(actor, obs).double()
+        self._limits = torch.tensor((task.max_force, task.max_force, task.max_torque),
+                                    dtype=torch.float64)
+        self._period_ns = round(task.period * NS)
+        self._steps = task.steps
+        self._inputs: dict[int, dict[str, tuple]] = {}
+        self._rejections = Rejections(self)
+        self._command = self.create_publisher(type(command_msg(0, (0, 0, 0))), command_topic(i),
+                                              EPISODE_QOS)
+        topics = {'own': state_topic(i), 'target': TARGET}
+        topics.update({f'heard_{j}': heard_topic(i, j) for j in range(N_AGENTS) if j != i})
+        for key, topic in topics.items():
+            self.create_subscription(Odometry, topic,
+                                     lambda msg, key=key, topic=topic: self._on_input(key, topic,
+                                                                                     msg),
+                                     EPISODE_QOS)
+        self._needed = len(topics)
+
+    def _on_input(self, key: str, topic: str, msg: Odometry) -> None:
+        ns = ns_from_stamp(msg.header.stamp)
+        if ns % self._period_ns:
+            return                   # a sub-step state: guidance acts at control steps only
+        try:
+            values = planar_arrays(msg, topic)
+        except MessageRejected as exc:
+            self._rejections.reject(topic, exc)
+            return
+        inputs = self._inputs.setdefault(ns, {})
+        inputs[key] = values
+        if len(inputs) == self._needed:
+            del self._inputs[ns]
+            self._act(ns, inputs)
+
+    def _act(self, ns: int, inputs: dict[str, tuple]) -> None:
+        k = ns // self._period_ns
+        if k >= self._steps:
+            return
+        f64, i = torch.float64, self._agent
+        position = torch.zeros(1, N_AGENTS, 2, dtype=f64)
+        velocity = torch.zeros_like(position)
+        theta, rate = torch.zeros(1, N_AGENTS, dtype=f64), torch.zeros(1, N_AGENTS, dtype=f64)
+        own_p, own_v, own_theta, own_rate = inputs['own']
+        position[0, i], velocity[0, i] = torch.from_numpy(own_p), torch.from_numpy(own_v)
+        theta[0, i], rate[0, i] = own_theta, own_rate
+        heard_p = position[:, None].repeat(1, N_AGENTS, 1, 1)
+        heard_v = velocity[:, None].repeat(1, N_AGENTS, 1, 1)
+        for j in range(N_AGENTS):
+            if j != i:
+                p, v, _, _ = inputs[f'heard_{j}']
+                heard_p[0, i, j], heard_v[0, i, j] = torch.from_numpy(p), torch.from_numpy(v)
+        _, _, theta_t, spin = inputs['target']
+        theta_t = torch.tensor([theta_t], dtype=f64)
+        port_p, port_v = ports(theta_t, torch.tensor([spin], dtype=f64))
+        obs = build_observation(position, velocity, theta, rate, port_p, port_v, theta_t,
+                                heard_p, heard_v, self._noise.eps[:, k])[0, i]
+        action = self._policy(obs).clamp(-1.0, 1.0)
+        self._command.publish(command_msg(ns, (action * self._limits).numpy()))
+
+
+def main(args=None):
+    run(DockingGuidanceNode, 'docking_guidance', args)

@@ -1,0 +1,1 @@
+"""ROS adapters of the docking graph (messages, topic names)."""
