@@ -142,11 +142,15 @@ def export_actors(policy: ProbabilisticActor) -> list[nn.Sequential]:
 
 # --- behaviour cloning of the LQR (the --init lqr warm start) -------------------------------
 def clone_lqr(policy: ProbabilisticActor, task: TaskConfig, cfg: TrainConfig,
-              scale: float = 0.3) -> float:
-    """Fit each actor's mean to the LQR's action (scale to ``scale``) on LQR rollouts.
+              scale: float = 0.5, limit: float = 0.7) -> float:
+    """Fit each actor's mean to the LQR's action clipped to ``limit`` (its TanhNormal scale to
+    ``scale``) on LQR rollouts; returns the final loss.
 
-    The rollouts add N(0, 0.3) to the LQR's normalised command so the data covers states
-    around its trajectories; the label is always the clean LQR action. Returns the final loss.
+    The LQR saturates (bang-bang) most of the way; cloning that would put the pre-tanh means
+    deep in tanh's flat tails, where PPO's exploration noise no longer changes the action (a
+    first run cloned at 0.95 and never learned to avoid the other chasers). At ``limit`` 0.7
+    the means sit where tanh still responds. The rollouts add N(0, 0.3) to the command so the
+    data covers states around the LQR's trajectories; the label is the clean LQR action.
     """
     sim = TrainingSim(cfg.envs, task, stage_at(0.0).reward, cfg.seed + 1)
     lqr = LqrController(task)
@@ -160,7 +164,7 @@ def clone_lqr(policy: ProbabilisticActor, task: TaskConfig, cfg: TrainConfig,
         result = sim.step((u + 0.3 * torch.randn(u.shape, generator=noise)).clamp(-1, 1))
         sim.reset(result.terminated | result.truncated)
     x = torch.cat(obs)
-    target = torch.atanh(torch.cat(labels).clamp(-0.95, 0.95))
+    target = torch.atanh(torch.cat(labels).clamp(-limit, limit))
     net = policy.module[0].module
     optimiser = torch.optim.Adam(net.parameters(), lr=1e-3)
     gen = torch.Generator().manual_seed(cfg.seed + 3)

@@ -2,6 +2,7 @@
 
 import csv
 
+import pytest
 import torch
 from multi_agent_docking.core.config import TaskConfig, stage_at
 from multi_agent_docking.core.policy import PolicyController, load_actor
@@ -49,3 +50,14 @@ def test_actors_are_not_shared():
     policy, _ = build_networks()
     a, b, _ = export_actors(policy)
     assert not torch.equal(a[0].weight, b[0].weight)
+
+
+def test_curriculum_schedule_options():
+    from multi_agent_docking.core.config import stage_for
+    assert [stage_for(f, 100, (10, 20, 30, 40)).number for f in (0, 9, 10, 35, 99)] == [
+        1, 1, 2, 4, 4]
+    assert stage_for(59, 100).number == 2 and stage_for(55, 100).number == 1
+    with pytest.raises(ValueError, match='stage_ends'):
+        TrainConfig(stage_ends=(3, 2, 1, 0))
+    with pytest.raises(ValueError, match='learning_rates'):
+        TrainConfig(learning_rates=(1e-4, 0.0, 1e-4, 1e-4))
