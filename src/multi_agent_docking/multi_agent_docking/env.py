@@ -23,9 +23,12 @@ from .core.train_sim import TrainingSim
 class DockingEnv(EnvBase):
     """``batch`` docking environments stepped together."""
 
-    def __init__(self, batch: int, task: TaskConfig, reward: RewardConfig, seed: int) -> None:
+    def __init__(self, batch: int, task: TaskConfig, reward: RewardConfig, seed: int,
+                 reward_scale: float = 1.0) -> None:
+        """:param reward_scale: the rewards are returned times this (learning only)."""
         super().__init__(batch_size=torch.Size([batch]), device='cpu')
         self.sim = TrainingSim(batch, task, reward, seed)
+        self.reward_scale = reward_scale
         b, n = batch, N_AGENTS
         flag = Categorical(2, shape=(b, 1), dtype=torch.bool)
         # docked (all three) and collided: episode outcome flags for the training log.
@@ -65,7 +68,7 @@ class DockingEnv(EnvBase):
                           'truncated': result.truncated[:, None]}, batch_size=self.batch_size)
         out.set('docked', result.docked.all(-1, keepdim=True))
         out.set('collided', result.collided[:, None])
-        return self._observe(out, reward=result.reward[..., None])
+        return self._observe(out, reward=self.reward_scale * result.reward[..., None])
 
     def _set_seed(self, seed: int | None) -> None:
         """Seeding is fixed at construction (the simulator's generators)."""

@@ -76,6 +76,7 @@ class TrainConfig:
     eval_episodes: int = 200
     init: str = 'lqr'
     bc_steps: int = 1500
+    reward_scale: float = 0.01       # not in the paper: the loss sees r * scale (eq. 3 as is)
     stage_ends: tuple[int, ...] = ()   # cumulative frames ending each stage; (): paper's shares
     learning_rates: tuple[float, ...] = ()   # one per stage; (): Table VIII's
 
@@ -117,8 +118,11 @@ def build_networks() -> tuple[ProbabilisticActor, TensorDictModule]:
         in_keys=[('agents', 'loc'), ('agents', 'scale')], out_keys=[('agents', 'action')],
         distribution_class=TanhNormal, distribution_kwargs={'low': -1.0, 'high': 1.0},
         return_log_prob=True)
+    # centralized: every value head sees the concatenated global state; not shared: each agent
+    # has its own reward, and one shared head on the same input would give all three the same
+    # value (a first run did, and its critic explained 0.4 % of the returns' variance).
     critic = TensorDictModule(
-        MultiAgentMLP(STATE_SIZE, 1, N_AGENTS, centralized=True, share_params=True, depth=2,
+        MultiAgentMLP(STATE_SIZE, 1, N_AGENTS, centralized=True, share_params=False, depth=2,
                       num_cells=HIDDEN, activation_class=nn.Tanh),
         in_keys=[('agents', 'state')], out_keys=[('agents', 'state_value')])
     return policy, critic
@@ -211,7 +215,8 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     task = TaskConfig()
     policy, critic = build_networks()
     loss_module = ClipPPOLoss(policy, critic, clip_epsilon=cfg.clip, entropy_coeff=cfg.entropy,
-                              critic_coeff=cfg.critic_coeff, normalize_advantage=False)
+                              critic_coeff=cfg.critic_coeff, loss_critic_type='l2',
+                              normalize_advantage=True)
     loss_module.set_keys(reward=('agents', 'reward'), action=('agents', 'action'),
                          value=('agents', 'state_value'), done=('agents', 'done'),
                          terminated=('agents', 'terminated'),
@@ -231,7 +236,8 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         wall = time.perf_counter() - start
         print(f'behaviour cloning of the LQR: loss {loss:.4f} in {wall:.1f} s')
     stage = stage_for(frames, cfg.frames, cfg.stage_ends)
-    env = DockingEnv(cfg.envs, task_for(stage, task), stage.reward, cfg.seed + 1000 * update)
+    env = DockingEnv(cfg.envs, task_for(stage, task), stage.reward, cfg.seed + 1000 * update,
+                     reward_scale=cfg.reward_scale)
     collector = Collector(env, policy, frames_per_batch=cfg.frames_per_update, total_frames=-1,
                           auto_register_policy_transforms=False)
     running = torch.zeros(cfg.envs)
@@ -247,7 +253,7 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         for group in optimiser.param_groups:
             group['lr'] = lr
         data = next(batches)
-        episodes = _episode_stats(data, running)
+        episodes = _episode_stats(data, running, cfg.reward_scale)
         _per_agent_flags(data)
         with torch.no_grad():
             loss_module.value_estimator(data, params=loss_module.critic_network_params,
@@ -295,9 +301,10 @@ def _save_checkpoint(path: Path, loss_module: ClipPPOLoss, optimiser: torch.opti
     tmp.replace(path)
 
 
-def _episode_stats(data, running: torch.Tensor) -> dict:
-    """Episodes that ended in this batch: mean summed reward, docked and collided shares."""
-    reward = data['next', 'agents', 'reward'].mean((-2, -1))       # (envs, steps)
+def _episode_stats(data, running: torch.Tensor, reward_scale: float) -> dict:
+    """Episodes that ended in this batch: mean summed reward (eq. 3, unscaled), docked and
+    collided shares."""
+    reward = data['next', 'agents', 'reward'].mean((-2, -1)) / reward_scale   # (envs, steps)
     done = data['next', 'done'][..., 0]
     docked = data['next', 'docked'][..., 0]
     collided = data['next', 'collided'][..., 0]

@@ -46,10 +46,18 @@ def test_exported_actors_act_as_the_trained_distribution_centre():
     torch.testing.assert_close(actions, expected)
 
 
-def test_actors_are_not_shared():
-    policy, _ = build_networks()
+def test_actors_are_not_shared_and_each_agent_has_its_own_central_value():
+    policy, critic = build_networks()
     a, b, _ = export_actors(policy)
     assert not torch.equal(a[0].weight, b[0].weight)
+    env = DockingEnv(4, TaskConfig(), stage_at(0.0).reward, 0)
+    td = env.reset()
+    values = critic(td)['agents', 'state_value']
+    assert not torch.allclose(values[:, 0], values[:, 1])
+    # centralised: agent 0's value changes when only agent 2's state does
+    td2 = td.clone()
+    td2['agents', 'state'][:, 2] += 1.0
+    assert not torch.allclose(critic(td2)['agents', 'state_value'][:, 0], values[:, 0])
 
 
 def test_curriculum_schedule_options():
