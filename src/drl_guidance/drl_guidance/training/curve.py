@@ -27,7 +27,7 @@ def plot_training_curve(progress_csv: Path, png: Path, warm_start_return: float 
                 label=f'average over {window} episodes')
     if warm_start_return is not None:
         ax.axhline(warm_start_return, color='C1', ls='--', lw=1.2,
-                   label='after the imitation warm start')
+                   label='after the warm start (mean action)')
     steps = int(rows[-1]['timesteps']) if rows else 0
     ax.set(xlabel='PPO episode', ylabel='return (APF reward)',
            title=f'MotionSync-v0 PPO: {len(returns)} episodes, {steps} steps')

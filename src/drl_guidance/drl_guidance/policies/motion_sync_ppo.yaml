@@ -1,0 +1,49 @@
+trained_by: spacegnc train motion_sync
+seed: 0
+ppo_timesteps: 100000
+ppo_episodes: 214
+wall_time_s: 1508.3
+machine: x86_64, 2 cores
+versions:
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+config:
+  steps: 100000
+  seed: 0
+  n_envs: 2
+  episode_duration: 140.0
+  checkpoint_every: 20000
+  ppo:
+    learning_rate: 1.0e-05
+    lr_schedule: constant
+    n_steps: 1024
+    batch_size: 256
+    n_epochs: 10
+    gamma: 0.95
+    gae_lambda: 0.99
+    clip_range: 0.2
+    ent_coef: 0.01
+    vf_coef: 0.5
+    max_grad_norm: 0.5
+    hidden:
+    - 300
+    - 300
+    - 300
+    log_std_init: -2.3
+  imitation:
+    rounds: 4
+    episodes_per_round: 16
+    epochs: 30
+    batch_size: 256
+    learning_rate: 0.001
+  randomisation:
+    omega_trg_deg:
+    - -3.0
+    - 3.0
+    omega_err_deg:
+    - 0.0
+    - 0.0
+    base_offset: 0.25
+    joint_offset_deg: 15.0
+    grasp_radius_fraction: 0.6
+    target_radius: null
