@@ -80,8 +80,8 @@ def main() -> None:
         ray.shutdown()
     print(f'ray: {args.short_runs} x {args.short:.0f} s episodes in {on_ray:.2f} s on a local '
           f'instance (2 CPUs) vs {local:.2f} s on 2 local workers: '
-          f'{(on_ray - local) / args.short_runs * 1000:.0f} ms per run overhead; '
-          f'ray.init {init:.1f} s')
+          f'{(on_ray - local) / args.short_runs * 1000:.0f} ms per run overhead (the local '
+          f"figure includes starting its processes; ray.init, {init:.1f} s, started Ray's)")
 
 
 if __name__ == '__main__':

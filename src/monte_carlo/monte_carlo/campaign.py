@@ -13,6 +13,7 @@ import json
 import os
 import random
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -134,8 +135,10 @@ def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
     return success_rate(successes, len(store.rows))
 
 
-def _run(store: ResultsStore, specs: dict[int, RunSpec], results, progress: bool) -> None:
-    rows = store.rows
+def _run(store: ResultsStore, specs: dict[int, RunSpec], results: Iterable[list[dict]],
+         progress: bool) -> None:
+    """Append each finished batch's rows; the bar shows runs done, success so far and ETA."""
+    successes = sum(row['success'] == 'True' for row in store.rows)
     bar = tqdm(total=len(specs), unit='run', file=sys.stderr, disable=not progress,
                dynamic_ncols=True, desc='campaign')
     with bar:
@@ -143,8 +146,8 @@ def _run(store: ResultsStore, specs: dict[int, RunSpec], results, progress: bool
             for row in batch:
                 spec = specs[row['run']]
                 store.append({**row, 'seed': spec.seed, **spec.sampled})
-            successes = sum(row['success'] == 'True' for row in rows)
-            bar.set_postfix_str(f'success {successes}/{len(rows)}', refresh=False)
+                successes += bool(row['success'])
+            bar.set_postfix_str(f'success {successes}/{len(store.rows)}', refresh=False)
             bar.update(len(batch))
 
 

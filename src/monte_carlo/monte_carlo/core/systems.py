@@ -22,13 +22,16 @@ the report. A *system* owns its parameters and its episodes. To plug one in, giv
             ('' on success), <any of columns>: float | int | str, 'series': optional dict of
             equal-length 1-D arrays with a 't' key (s), kept for the envelope figure}.'''
 
-Each run's randomness comes from ``np.random.default_rng(spec.seed)`` (and nothing else), so a
-run re-run alone (``spacegnc mc SCENARIO --only RUN``) is the same run. ``spec.sampled`` holds the
-values the runner drew from the file's ``distributions`` (dotted names -> values) and
-``spec.campaign.fixed`` the fixed ones; a system may draw more itself (motion_sync draws paper
-000's randomisation), from the same generator. A run that raises becomes a failed row with cause
-``error`` and its traceback; the runner retries a failed batch one run at a time so that only
-the bad run is lost. The runner adds ``seed``, the sampled values and ``wall_s``.
+The report plots success against every sampled distribution and every column named in
+``parameters``. A run's randomness comes from its seed alone, through ``spec.rng(stream)``
+(stream 0 drew ``spec.sampled``; systems use 1 and up), so a run re-run alone
+(``spacegnc mc SCENARIO --only RUN``) or in another batch is the same run. ``spec.sampled``
+holds the values drawn from the file's ``distributions`` (dotted names -> values),
+``spec.campaign.fixed`` the fixed ones and ``spec.parameters()`` both merged; a system may draw
+more itself (motion_sync draws paper 000's randomisation from stream 1). A run that raises
+becomes a failed row with cause ``error`` and its traceback; the runner retries a failed batch
+one run at a time so that only the bad run is lost. The runner adds ``seed``, the sampled
+values and ``wall_s``.
 """
 
 from __future__ import annotations
