@@ -128,7 +128,10 @@ def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
         results = run_ray(campaign.system, batches, options.ray)
     else:
         results = run_local(campaign.system, batches, max(1, min(options.workers, len(batches))))
-    _run(store, {spec.index: spec for spec in specs}, results, options.progress)
+    try:
+        _run(store, {spec.index: spec for spec in specs}, results, options.progress)
+    finally:
+        store.close()
     if options.report:
         write_report(out)
     successes = sum(row['success'] == 'True' for row in store.rows)

@@ -5,11 +5,13 @@ at any instant loses no finished run; at most the line being written is torn, an
 store again drops it. Every cell is one line (a list or mapping as JSON, a traceback's newlines
 escaped as ``\\n``), so "ends with a newline" is what "complete" means. Each run's error series
 goes to ``series/run_<index>.npz`` (written before its row, atomically), for the envelope figure.
+A store holds an exclusive lock on ``.lock`` in its folder: two campaigns never write one file.
 """
 
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import json
 import math
@@ -22,6 +24,7 @@ import numpy as np
 
 RESULTS_FILE = 'results.csv'
 SERIES_DIR = 'series'
+LOCK_FILE = '.lock'
 
 
 def _cell(value: Any) -> str:
@@ -53,6 +56,20 @@ class ResultsStore:
         self.path = self.out / RESULTS_FILE
         self.series_dir = self.out / SERIES_DIR
         self.rows: list[dict[str, str]] = []
+        self.out.mkdir(parents=True, exist_ok=True)
+        # One writer per folder: held until this process ends (also by SIGKILL).
+        self._lock = (self.out / LOCK_FILE).open('w')
+        try:
+            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            self._open(resume)
+        except BlockingIOError:
+            self._lock.close()
+            raise ValueError(f'out: another campaign is running in {self.out}') from None
+        except BaseException:
+            self._lock.close()
+            raise
+
+    def _open(self, resume: bool) -> None:
         if self.path.exists():
             if not resume:
                 raise ValueError(f'out: {self.out} already holds a campaign; pass --resume to '
@@ -64,8 +81,11 @@ class ResultsStore:
                 raise ValueError(f'out: {self.path} has columns {", ".join(header)}; this '
                                  f'campaign writes {", ".join(self.columns)}')
         else:
-            self.out.mkdir(parents=True, exist_ok=True)
             self._write_line(self.columns)
+
+    def close(self) -> None:
+        """Let another store open the folder (the end of the process does it too)."""
+        self._lock.close()
 
     def done(self) -> set[int]:
         """Indices of the runs already in the file."""
