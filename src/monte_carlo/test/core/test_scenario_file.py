@@ -6,6 +6,7 @@ from drl_guidance.core.motion_sync import MotionSyncScenario, Randomisation, sam
 from monte_carlo.campaign import load_campaign, shipped_scenarios
 from monte_carlo.cli import main
 from monte_carlo.core.scenario_file import draw, parse_campaign, run_seed, run_spec
+from monte_carlo.core.systems import SYSTEMS, get_system
 from monte_carlo.motion_sync_system import SYSTEM, scenario_of
 
 
@@ -99,3 +100,12 @@ def test_the_command_exits_2_naming_the_field(tmp_path, capsys):
     assert main(['mc', 'motion_sync', '--record', '1', '--runs', '1',
                  '--out', str(tmp_path / 'rec')]) == 2
     assert 'record' in capsys.readouterr().err
+
+
+def test_an_unknown_or_uninstalled_system_is_named(monkeypatch):
+    with pytest.raises(ValueError, match="system: unknown system 'nope'"):
+        get_system('nope')
+    monkeypatch.setitem(SYSTEMS, 'elsewhere', 'no_such_package.campaign:SYSTEM')
+    with pytest.raises(ValueError, match="system: 'elsewhere' needs the no_such_package package"):
+        get_system('elsewhere')
+    assert get_system('motion_sync') is SYSTEM
