@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from drl_guidance.core.episode_setup import EpisodeSetup, GuidanceSetup
+from drl_guidance.core.episode_setup import EpisodeSetup, GuidanceSetup, select_guidance
 from drl_guidance.core.motion_sync import (
     MotionSyncScenario,
     Randomisation,
@@ -77,13 +77,11 @@ def _dotted(parameters: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
 
 
 def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
-    """The file's ``guidance`` (classical, ppo or a policy file) applied to ``setup``."""
-    if guidance == 'classical':
-        return setup
+    """The file's ``guidance`` (classical, ppo or a policy file) applied to ``setup``; a policy
+    is loaded here once, so a bad file is a bad scenario."""
     try:
-        from drl_guidance.core.episode_setup import select_guidance  # torch: policies only
         return select_guidance(setup, guidance)
-    except (ImportError, OSError, RuntimeError, ValueError) as exc:
+    except (OSError, RuntimeError, ValueError) as exc:
         raise ValueError(f'guidance: cannot use {guidance!r}: {exc}') from None
 
 
