@@ -12,9 +12,14 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
+from drl_guidance.core.motion_sync import MotionSyncScenario
 from monte_carlo.campaign import Options, load_campaign, run_campaign
 from monte_carlo.cli import main
 from monte_carlo.core.results import read_rows, unescape
+from monte_carlo.core.scenario_file import run_spec
+from monte_carlo.motion_sync_system import scenario_of
+from space_manipulator_dynamics.core.dataclass_io import from_dict
 
 #: What differs between two runs of the same spec: the wall time.
 VOLATILE = ('wall_s',)
@@ -46,6 +51,10 @@ def test_a_campaign_writes_every_run_once_and_any_run_reruns_alone(campaign_dir,
         'interval 0.0–79.3 %)'
     (again,) = read_rows(alone / 'results.csv')
     assert same_rows(again, next(row for row in rows if row['run'] == '2'))
+    # Its resolved scenario is kept, for spacegnc episode / launch.
+    campaign = load_campaign('motion_sync', seed=5, values={'duration': 15.0})
+    written = yaml.safe_load((alone / 'runs' / 'run_00002' / 'scenario.yaml').read_text())
+    assert from_dict(MotionSyncScenario, written) == scenario_of(run_spec(campaign, 2))
 
 
 def test_the_report_has_the_verdict_and_the_figures(campaign_dir, capsys):

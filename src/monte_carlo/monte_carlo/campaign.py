@@ -2,7 +2,8 @@
 
 ``out/`` holds ``campaign.json`` (the scenario, its digest, the columns), ``results.csv`` (one
 row per finished run, see :mod:`.core.results`), ``series/`` (each run's errors at 1 Hz),
-``runs/run_<i>/`` (ros backend: episode file, node logs, ``bag/`` when recorded) and, at the end,
+``runs/run_<i>/`` (ros backend and ``--only``: the run's resolved scenario, and for ros its
+episode file, node logs and ``bag/`` when recorded) and, at the end,
 ``summary.json``, ``report.md`` and the figures. A resumed campaign must be the same campaign
 (same digest); it runs only the runs that have no row.
 """
@@ -119,8 +120,8 @@ def run_campaign(campaign: CampaignSpec, out: Path, options: Options) -> Rate:
     todo = [i for i in wanted if i not in done]
     domain_base = random.SystemRandom().randrange(232)
     specs = [run_spec(campaign, i, backend=options.backend,
-                      run_dir=str(out / 'runs' / f'run_{i:05d}') if options.backend == 'ros'
-                      else '',
+                      run_dir=str(out / 'runs' / f'run_{i:05d}')
+                      if options.backend == 'ros' or options.only is not None else '',
                       record=options.record < 0 or i < options.record,
                       domain_id=1 + (domain_base + i) % 232) for i in todo]
     batches = [specs[i:i + system.batch_size] for i in range(0, len(specs), system.batch_size)]

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 from drl_guidance.core.episode_setup import EpisodeSetup, GuidanceSetup, select_guidance
 from drl_guidance.core.motion_sync import (
     MotionSyncScenario,
@@ -119,6 +120,10 @@ class MotionSyncSystem:
         for spec in runs:
             scenario = scenario_of(spec)
             setup = run_setup(spec, scenario)
+            if spec.run_dir:      # the resolved scenario: spacegnc episode/launch replay it
+                Path(spec.run_dir).mkdir(parents=True, exist_ok=True)
+                (Path(spec.run_dir) / 'scenario.yaml').write_text(
+                    yaml.safe_dump(to_dict(scenario), sort_keys=False))
             if spec.backend == 'ros':
                 result = _graph_result(spec, setup, scenario)
             else:
