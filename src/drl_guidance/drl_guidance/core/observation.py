@@ -11,7 +11,7 @@ Layout, (33,) float32, every entry divided by its scale so that typical magnitud
 ============== ======= ======= ================= =================================================
 name           slice   unit    scale             value
 ============== ======= ======= ================= =================================================
-joint_offsets  0:7     rad     0.5               ``wrap(q_m - q_m0)``, wrapped to [-pi, pi)
+joint_offsets  0:7     rad     0.5               ``q_m - q_m0`` (not wrapped)
 joint_rates    7:14    rad/s   max_joint_rate    ``qd_m`` (measured)
 position_error 14:17   m       0.5               ``R_b^T (r_g - r_ee)``
 attitude_error 17:20   rad     0.5               ``R_b^T log3(R_g R_ee^T)`` (rotation vector)
@@ -22,10 +22,11 @@ last_rates     26:33   rad/s   max_joint_rate    the desired joint rates last co
 
 Choices the papers leave open:
 
-- Joint angles enter as offsets from the papers' initial configuration ``Q_M0_DEG``, wrapped to
-  [-pi, pi) (angles, as the papers use, rather than sin/cos pairs): the episodes start within
-  +-15 deg of ``q_m0`` and the arm's motion stays well inside +-180 deg of it, so the wrap's
-  discontinuity is never met in practice, and an offset of 0.5 rad (~29 deg) reads 1.
+- Joint angles enter as offsets from the papers' initial configuration ``Q_M0_DEG`` (angles,
+  as the papers use, rather than sin/cos pairs), an offset of 0.5 rad (~29 deg) reading 1, and
+  **not wrapped**: the roll joints are continuous, and when the target turns relative to the
+  base (``omega_err``) the wrist roll follows it, 216 deg over 420 s at 0.5 deg/s under the
+  classical baseline, so a wrapped angle would jump by 2 pi mid-episode.
 - The velocity errors are of the ee relative to the goal's own motion (zero when the ee moves
   with the goal), world differences expressed in base axes like the pose errors.
 - The last desired rates (not in the papers' 26 entries) make the rate integrator's state
@@ -85,11 +86,6 @@ def observation_scales(max_joint_rate: float = MAX_JOINT_RATE) -> NDArray[np.flo
     return scales
 
 
-def wrap_angle(angle: ArrayLike) -> NDArray[np.float64]:
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(angle, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
-
-
 def raw_observation(nav: NavState, servicer: ServicerModel,
                     last_rates: ArrayLike) -> NDArray[np.float64]:
     """The (33,) observation in its units (unscaled), float64; see ``OBSERVATION_LAYOUT``."""
@@ -104,7 +100,7 @@ def raw_observation(nav: NavState, servicer: ServicerModel,
     if last.size != layout.n_arm:
         raise ValueError(f'last_rates: expected {layout.n_arm} values, got {last.size}')
     return np.concatenate((
-        wrap_angle(q[layout.arm_q] - Q_M0),
+        q[layout.arm_q] - Q_M0,
         v[layout.arm_v],
         rotation.T @ (nav.goal.translation - ee.translation),
         rotation.T @ pin.log3(nav.goal.rotation @ ee.rotation.T),

@@ -26,10 +26,12 @@ def block(obs, name):
 
 
 def known_state(servicer, goal_twist=(0.0,) * 6):
-    """A rotated, displaced base; joints off q_m0 (one by a whole turn); a goal off the ee."""
+    """A rotated, displaced base; joints off q_m0 (one by more than half a turn); a goal off
+    the ee."""
     offsets = np.array([0.1, -0.2, 0.05, 0.3, -0.1, 0.15, -0.25])
     joints = Q_M0 + offsets
-    joints[3] += 2.0 * np.pi
+    joints[6] += 4.0        # rad: the wrist roll past +-pi from q_m0 reads as it is
+    offsets[6] += 4.0
     quat = pin.Quaternion(pin.exp3(np.array([0.3, -0.2, 0.5])))
     q = servicer.configuration((0.1, -0.2, 0.3), quat.coeffs(), joints)
     ee = servicer.ee_placement(q)
@@ -59,7 +61,7 @@ def test_errors_are_the_independently_computed_ones_in_the_base_frame(servicer):
     np.testing.assert_allclose(block(obs, 'position_error') * 0.5, expected_position, atol=1e-6)
     expected_attitude = rotation.T @ pin.log3(nav.goal.rotation @ ee.rotation.T)
     np.testing.assert_allclose(block(obs, 'attitude_error') * 0.5, expected_attitude, atol=1e-6)
-    # joint offsets wrapped (joint 4 is a whole turn off), rates scaled by the rate bound
+    # joint offsets not wrapped, rates scaled by the rate bound
     np.testing.assert_allclose(block(obs, 'joint_offsets') * 0.5, offsets, atol=1e-6)
     np.testing.assert_allclose(block(obs, 'last_rates'), 0.5)
     np.testing.assert_allclose(block(obs, 'joint_rates'), 0.0)
