@@ -42,3 +42,13 @@ def test_bad_policy_file_is_one_clear_error(tmp_path, make, message):
         load_actor(path)
     assert str(info.value).startswith('policy: ')
 
+
+
+def test_shipped_actors_load_with_their_metadata():
+    import yaml
+    from multi_agent_docking.campaign import shipped_policy
+    folder = shipped_policy()
+    PolicyController.from_files([folder / f'actor_{i}.pt' for i in range(3)])
+    meta = yaml.safe_load((folder / 'policy.yaml').read_text())
+    assert meta['frames'] > 0 and meta['wall_s'] > 0 and 'seed' in meta
+    assert (folder / 'curve.png').is_file() and (folder / 'curve.csv').is_file()
