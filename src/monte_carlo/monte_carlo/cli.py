@@ -37,8 +37,10 @@ TRAINERS = ('drl_guidance.training.command', 'multi_agent_docking.training')
 
 def _scenario(args: argparse.Namespace) -> MotionSyncScenario:
     """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
+    omega = args.omega_deg
     if args.scenario == 'motion_sync':
         scenario = sample_scenario(np.random.default_rng(args.seed))
+        omega = 1.0 if omega is None else omega
     else:
         path = Path(args.scenario)
         try:
@@ -46,7 +48,7 @@ def _scenario(args: argparse.Namespace) -> MotionSyncScenario:
         except (OSError, yaml.YAMLError) as exc:
             raise ValueError(f'scenario: cannot read {path}: {exc}') from None
         scenario = from_dict(MotionSyncScenario, data or {}, path.name)
-    overrides = {'omega_trg_deg': args.omega_deg, 'duration': args.duration}
+    overrides = {'omega_trg_deg': omega, 'duration': args.duration}
     return replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
 
 
@@ -180,8 +182,9 @@ def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str
                         '(launch only) docking (paper 004, episode of --seed S)')
     parser.add_argument('--seed', type=int, default=0,
                         help='seed of the randomised initial conditions (motion_sync)')
-    parser.add_argument('--omega-deg', type=float, default=1.0,
-                        help='target spin about its major axis, deg/s (default 1)')
+    parser.add_argument('--omega-deg', type=float,
+                        help="target spin about its major axis, deg/s (default: 1 for "
+                        "motion_sync, the file's for a scenario file)")
     parser.add_argument('--duration', type=float, help='episode length, s (default 420)')
     parser.add_argument('--out', default=out, help=out_help)
 
