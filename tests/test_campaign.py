@@ -73,7 +73,7 @@ def test_the_report_has_the_verdict_and_the_figures(campaign_dir, capsys):
 def test_a_run_that_raises_is_a_failed_row_with_its_traceback_and_the_rest_go_on(tmp_path):
     # A standoff drawn below zero is refused by the scenario: a run that raises, in ~1/3 runs.
     scenario = tmp_path / 'raising.yaml'
-    scenario.write_text('system: motion_sync\nfixed: {duration: 10.0}\ndistributions:\n'
+    scenario.write_text('system: motion_sync\nfixed: {duration: 9.0}\ndistributions:\n'
                         '  standoff: {dist: normal, mean: 0.4, sigma: 0.9}\n')
     campaign = load_campaign(str(scenario))
     rate = run_campaign(campaign, tmp_path / 'out', Options(runs=6, workers=2, progress=False))
@@ -93,7 +93,7 @@ def test_a_run_that_raises_is_a_failed_row_with_its_traceback_and_the_rest_go_on
 def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_path):
     out = tmp_path / 'killed'
     command = [sys.executable, '-m', 'monte_carlo.cli', 'mc', 'motion_sync', '--runs', '6',
-               '--duration', '10', '--workers', '1', '--out', str(out)]
+               '--duration', '9', '--workers', '1', '--out', str(out)]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                start_new_session=True)
     results = out / 'results.csv'
@@ -107,12 +107,12 @@ def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_p
     assert 2 <= len(before) < 6
     with results.open('a') as stream:                  # as if killed in the middle of a row
         stream.write('5,123,0.1')
-    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '10', '--workers', '2',
+    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '9', '--workers', '2',
                  '--out', str(out), '--resume']) == 0
     after = read_rows(results)
     assert sorted(int(row['run']) for row in after) == list(range(6))
     assert after[:len(before)] == before               # nothing finished was redone
     # Another campaign may not resume into this folder, and none may overwrite it.
-    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '11', '--out', str(out),
+    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '12', '--out', str(out),
                  '--resume']) == 2
-    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '10', '--out', str(out)]) == 2
+    assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '9', '--out', str(out)]) == 2

@@ -117,6 +117,10 @@ class MotionSyncScenario:
                'must divide controller_rate_hz')
         _whole('guidance_period', self.guidance_period * self.monitor_rate_hz,
                'must be a whole number of monitor periods')
+        # The graph stops at the duration, the in-process episode at a guidance step: they are
+        # one episode only when these coincide.
+        _whole('duration', self.duration / self.guidance_period,
+               f'must be a whole number of guidance periods ({self.guidance_period} s)')
 
     @property
     def dt(self) -> float:

@@ -4,7 +4,12 @@ import numpy as np
 import pytest
 import yaml
 from drl_guidance.core.episode_setup import EpisodeSetup
-from drl_guidance.core.motion_sync import MotionSyncSim, episode_setup, sample_scenario
+from drl_guidance.core.motion_sync import (
+    MotionSyncScenario,
+    MotionSyncSim,
+    episode_setup,
+    sample_scenario,
+)
 from space_manipulator_dynamics.core.dataclass_io import from_dict, to_dict
 
 
@@ -36,3 +41,14 @@ def test_the_simulation_starts_from_its_setup():
 def test_a_bad_episode_file_names_the_field(patch, message):
     with pytest.raises(ValueError, match=message):
         from_dict(EpisodeSetup, patch)
+
+
+@pytest.mark.parametrize(('changes', 'field'), [
+    ({'duration': 25.0}, 'duration'),
+    ({'guidance_period': 0.25}, 'guidance_period'),
+    ({'monitor_rate_hz': 30.0}, 'monitor_rate_hz'),
+])
+def test_a_scenario_whose_periods_do_not_line_up_names_the_field(changes, field):
+    """The graph stops at the duration and the in-process runner at a guidance step."""
+    with pytest.raises(ValueError, match=f'^{field}:'):
+        MotionSyncScenario(**changes)

@@ -14,10 +14,15 @@ def test_episode_writes_the_figure_and_series_and_exits_on_its_verdict(tmp_path,
     rows = list(csv.DictReader((tmp_path / 'ee_errors.csv').open()))
     assert len(rows) == 600 and float(rows[-1]['t_s']) == 60.0
     # Too short to hold 30 s inside: a failed episode exits 1.
-    assert main(['episode', '--duration', '20', '--out', str(tmp_path)]) == 1
+    assert main(['episode', '--duration', '21', '--out', str(tmp_path)]) == 1
     assert 'verdict: FAILURE' in capsys.readouterr().out
 
 
 def test_bad_input_exits_2_naming_the_field(capsys):
     assert main(['episode', '--omega-deg', 'nan', '--out', '/tmp/unused']) == 2
     assert 'omega_trg_deg' in capsys.readouterr().err
+
+
+def test_a_duration_off_the_guidance_period_exits_2_naming_it(capsys):
+    assert main(['episode', '--duration', '20', '--out', '/tmp/unused']) == 2
+    assert 'duration: must be a whole number of guidance periods' in capsys.readouterr().err
