@@ -1,17 +1,17 @@
 trained_by: spacegnc train motion_sync
 seed: 0
-ppo_timesteps: 100000
-ppo_episodes: 214
-wall_time_s: 1508.3
+ppo_timesteps: 61440
+ppo_episodes: 42
+wall_time_s: 429.1
 machine: x86_64, 2 cores
 versions:
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
 config:
-  steps: 100000
+  steps: 60000
   seed: 0
   n_envs: 2
-  episode_duration: 140.0
+  episode_duration: 420.0
   checkpoint_every: 20000
   ppo:
     learning_rate: 1.0e-05
@@ -32,7 +32,7 @@ config:
     log_std_init: -2.3
   imitation:
     rounds: 4
-    episodes_per_round: 16
+    episodes_per_round: 8
     epochs: 30
     batch_size: 256
     learning_rate: 0.001
@@ -41,9 +41,11 @@ config:
     - -3.0
     - 3.0
     omega_err_deg:
-    - 0.0
-    - 0.0
+    - -0.5
+    - 0.5
     base_offset: 0.25
     joint_offset_deg: 15.0
     grasp_radius_fraction: 0.6
-    target_radius: null
+    target_radius:
+    - 0.5
+    - 1.5

@@ -79,7 +79,7 @@ class ImitationConfig:
     """
 
     rounds: int = 4
-    episodes_per_round: int = 16
+    episodes_per_round: int = 8
     epochs: int = 30
     batch_size: int = 256
     learning_rate: float = 1e-3
@@ -98,16 +98,16 @@ class TrainConfig:
     :param steps: PPO environment steps (0.3 s each) after the warm start.
     :param seed: seeds the networks, the environments' draws and the warm start.
     :param n_envs: environments stepped in parallel, one process each.
-    :param episode_duration: length of training episodes, s (evaluation uses 420 s).
+    :param episode_duration: length of training episodes, s (paper 000: 420).
     :param checkpoint_every: environment steps between checkpoints.
     :param ppo: PPO settings.  :param imitation: the warm start.
     :param randomisation: per-episode ranges (paper 000's by default).
     """
 
-    steps: int = 300_000
+    steps: int = 60_000
     seed: int = 0
     n_envs: int = 2
-    episode_duration: float = 140.0
+    episode_duration: float = 420.0
     checkpoint_every: int = 20_000
     ppo: PpoConfig = field(default_factory=PpoConfig)
     imitation: ImitationConfig = field(default_factory=ImitationConfig)

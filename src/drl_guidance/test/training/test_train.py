@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import pytest
 import yaml
+from drl_guidance.core.motion_sync import Randomisation
 from drl_guidance.core.policy import load_policy
 from drl_guidance.training.command import default_config, load_config
 from drl_guidance.training.config import ImitationConfig, PpoConfig, TrainConfig
@@ -71,6 +72,7 @@ def test_config_errors_name_the_field(tmp_path):
         load_config(bad)
 
 
-def test_the_shipped_config_is_the_default():
+def test_the_shipped_config_is_the_default_widened_to_the_robustness_ranges():
     assert default_config().is_file()
-    assert load_config(None) == TrainConfig()
+    assert load_config(None) == replace(TrainConfig(), randomisation=Randomisation(
+        omega_err_deg=(-0.5, 0.5), target_radius=(0.5, 1.5)))
