@@ -2,8 +2,8 @@
 
 Prints:
 - training-simulator frames per second (400 environments, zero actions: the environment alone);
-- MAPPO training frames per second (collection + GAE + PPO epochs, one update of 51 200 frames
-  after the LQR behaviour cloning, one thread);
+- MAPPO training frames per second (collection + GAE + 4 PPO epochs, one update of 51 200
+  frames, one thread);
 - the wall time of ``--episodes`` evaluation episodes (Table X links) of the shipped actors and
   of the LQR, through the campaign runner as ``spacegnc mc docking`` runs them (2 workers)
   and in one process (goal: 10 000 in under 5 minutes);
@@ -43,11 +43,13 @@ def sim_frames_per_second(steps: int = 120) -> float:
 
 
 def training_frames_per_second() -> float:
+    """One MAPPO update (collection, GAE, PPO epochs) of 51 200 frames: the second of three,
+    after the LQR cloning and before the final evaluation."""
     with tempfile.TemporaryDirectory() as folder:
-        cfg = TrainConfig(frames=51_200, eval_every=10**6)
-        train(cfg, Path(folder), progress=False)
-        row = (Path(folder) / 'log.csv').read_text().splitlines()[-1].split(',')
-        return 51_200 / float(row[2])        # wall_s: the update and the cloning before it
+        train(TrainConfig(frames=3 * 51_200, eval_every=10**6), Path(folder), progress=False)
+        rows = (Path(folder) / 'log.csv').read_text().splitlines()
+        walls = [float(line.split(',')[2]) for line in rows[1:]]
+        return 51_200 / (walls[1] - walls[0])
 
 
 def campaign_wall(guidance: str, episodes: int) -> float:
@@ -75,7 +77,7 @@ def main() -> None:
     print(describe() + f', torch {torch.__version__}')
     print(f'training simulator: {sim_frames_per_second():,.0f} frames/s (400 envs, 1 thread)')
     print(f'MAPPO training: {training_frames_per_second():,.0f} frames/s (one 51 200-frame '
-          'update, behaviour cloning included, 1 thread)')
+          'update, 1 thread)')
     for guidance in ('mappo', 'lqr'):
         print(f'{args.episodes} evaluation episodes, {guidance}: '
               f'{campaign_wall(guidance, args.episodes):.1f} s via the campaign runner '

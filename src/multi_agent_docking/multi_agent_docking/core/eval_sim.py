@@ -46,7 +46,8 @@ class Outcome:
 
     ``dock_time``: when the last agent docked, s (nan if not all did); ``fuel (E, N)``, N s;
     ``inter_collision``: two agents came closer than ``inter_collision`` at some time;
-    ``trajectory (E, steps + 1, N, 2)`` positions per control step when recorded.
+    ``trajectory (E, steps + 1, N, 2)`` positions per control step when recorded (held from the
+    step an episode ends).
     """
 
     success: torch.Tensor
@@ -169,10 +170,11 @@ def simulate(controller: Controller, init: InitialState, noise: EpisodeNoise, ta
         obs = build_observation(plant.position, plant.velocity, plant.theta, plant.rate,
                                 port_p, port_v, plant.theta_t, heard_p, heard_v,
                                 noise.eps[:, k])
+        was_done = plant.done.clone()
         with torch.no_grad():
             plant.step(controller(obs))
-        if record:
-            path.append(plant.position.clone())
-    if record:    # an episode ended early: hold its last position to the end
+        if record:     # an episode that has ended keeps its last position
+            path.append(torch.where(was_done[:, None, None], path[-1], plant.position))
+    if record:
         path += [path[-1]] * (task.steps + 1 - len(path))
     return plant.outcome(torch.stack(path, 1) if record else None)
