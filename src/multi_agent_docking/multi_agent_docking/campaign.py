@@ -9,7 +9,8 @@ paper's collision-agnostic LQR fuel reference). ``guidance`` is ``mappo`` (the s
 
 Each run draws its episode (Table IV, then its communication and observation noise) from the
 run's generator 1 alone, so a run is the same alone (``--only``) or in any batch; a batch is
-simulated vectorised, grouped by its resolved configuration.
+simulated vectorised, grouped by its resolved configuration. ``--backend ros`` runs each
+episode as the ROS graph instead (:mod:`.graph`), the same episode, with ``--record`` bags.
 """
 
 from __future__ import annotations
@@ -83,7 +84,7 @@ class DockingSystem:
     parameters = ('spin_deg',)
     columns = ('min_distance', 'inter_collision', 'dock_time', 'fuel_0', 'fuel_1', 'fuel_2',
                'fuel_mean')
-    backends = ('inproc',)
+    backends = ('inproc', 'ros')
     batch_size = 1000
 
     def validate(self, campaign) -> None:
@@ -104,6 +105,9 @@ class DockingSystem:
 
         from .core.evaluation import run_episodes
         torch.set_num_threads(1)
+        if runs and runs[0].backend == 'ros':
+            yield from (self._run_graph(spec) for spec in runs)
+            return
         groups: dict[RunConfig, list] = {}
         for spec in runs:
             groups.setdefault(run_config(spec.parameters()), []).append(spec)
@@ -114,8 +118,32 @@ class DockingSystem:
                                 config.comm, batch=self.batch_size,
                                 stop_on_collision=config.stop_on_collision)
             for spec, row in zip(specs, rows, strict=True):
-                fuel = [row[f'fuel_{i}'] for i in range(N_AGENTS)]
-                yield {'run': spec.index, **row, 'fuel_mean': sum(fuel) / N_AGENTS}
+                yield _row(spec.index, row)
+
+    def _run_graph(self, spec) -> dict:
+        """One run as the ROS graph, on the run's domain, in its folder."""
+        from .core.episode import DockingEpisode, DockingEpisodeFile
+        from .graph import DockingGraph
+        config = run_config(spec.parameters())
+        guidance = spec.campaign.guidance
+        episode = DockingEpisode(spec.seed, (1,), guidance if guidance != 'classical'
+                                 else 'mappo', config.task, config.comm,
+                                 config.stop_on_collision)
+        run_dir = Path(spec.run_dir)
+        graph = DockingGraph(DockingEpisodeFile(episode), run_dir, domain_id=spec.domain_id,
+                             record=run_dir / 'bag' if spec.record else None)
+        outcome = graph.run(timeout=600.0)
+        if outcome.result is None:
+            raise RuntimeError(f'docking graph of run {spec.index}: {outcome.cause}')
+        row = dict(outcome.result)
+        for key in ('seed', 'rejected'):
+            row.pop(key)
+        return _row(spec.index, row)
+
+
+def _row(index: int, row: dict) -> dict:
+    fuel = [row[f'fuel_{i}'] for i in range(N_AGENTS)]
+    return {'run': index, **row, 'fuel_mean': sum(fuel) / N_AGENTS}
 
 
 SYSTEM = DockingSystem()

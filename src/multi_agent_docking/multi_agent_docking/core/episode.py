@@ -20,17 +20,22 @@ from .initial import InitialState
 
 @dataclass(frozen=True)
 class DockingEpisode:
-    """:param seed: the episode's seed. :param guidance: ``mappo`` (shipped actors), ``lqr``
-    or a folder of ``actor_<i>.pt``. :param stop_on_collision: see :mod:`.eval_sim`."""
+    """:param seed: the episode's seed; :param spawn_key: with it, the episode's generator is
+    ``default_rng(SeedSequence(seed, spawn_key))`` (a campaign run's stream; ``()``: the
+    ``default_rng(seed)`` of :func:`.evaluation.evaluate`). :param guidance: ``mappo`` (shipped
+    actors), ``lqr`` or a folder of ``actor_<i>.pt``. :param stop_on_collision: see
+    :mod:`.eval_sim`."""
 
     seed: int = 0
+    spawn_key: tuple[int, ...] = ()
     guidance: str = 'mappo'
     task: TaskConfig = field(default_factory=TaskConfig)
     comm: CommConfig = field(default_factory=CommConfig)
     stop_on_collision: bool = True
 
     def draws(self) -> tuple[InitialState, EpisodeNoise]:
-        return draw_episodes([np.random.default_rng(self.seed)], self.task)
+        rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=self.spawn_key))
+        return draw_episodes([rng], self.task)
 
 
 @dataclass(frozen=True)
