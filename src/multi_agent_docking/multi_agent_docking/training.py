@@ -1,14 +1,15 @@
 """MAPPO training of the three docking actors (``spacegnc train docking``), top to bottom.
 
 Centralised training, decentralised execution, as TorchRL's MAPPO tutorial builds it: one actor
-per chaser (``MultiAgentMLP(share_params=False)``, 2 x 256 tanh, TanhNormal actions), one
-centralised critic on the global state (``centralized=True``: it sees the concatenated true
-states of all three, plus spin rate and time left), ``ClipPPOLoss`` and GAE, Table VI's
+per chaser (``MultiAgentMLP(share_params=False)``, 2 x 256 tanh, TanhNormal actions), a
+centralised critic on the global state (``centralized=True``: each agent's value head sees the
+concatenated true states of all three, plus spin rate and time left), ``ClipPPOLoss`` (l2 value
+loss, normalised advantages, rewards scaled by 0.01 for the loss only) and GAE, Table VI's
 hyper-parameters (400 environments x 128 steps = 51 200 frames per update, gamma 0.99,
 lambda 0.9, clip 0.14, entropy 0.001, critic coefficient 1) and the curriculum of Tables
-VIII-IX scaled to the run's frame budget.
+VIII-IX scaled to the run's frame budget (or at ``--stage-ends`` with ``--learning-rates``).
 
-One deviation from the paper, to fit a CPU budget of tens of minutes instead of 7.5 M frames:
+The main deviation from the paper, to fit a CPU budget of tens of minutes instead of 7.5 M frames:
 ``--init lqr`` (the default) first fits the actors' means to the LQR baseline by behaviour
 cloning on LQR rollouts of the training simulator (seconds), so MAPPO starts from a controller
 that docks and spends its frames on what the LQR lacks (avoiding the other chasers, fuel).
