@@ -6,6 +6,7 @@
 docking_plant:
   ros__parameters:
     result_file: ''
+    min_publishers: 3
 docking_guidance:
   ros__parameters:
     agent: 0

@@ -38,6 +38,8 @@ from .ros.messages import TARGET, command_array, command_topic, planar_msg, stat
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
     Param('result_file', '', 'where to write the verdict row (JSON); empty: none'),
+    Param('min_publishers', 3, 'step 0 waits until the three command topics have this many '
+          'publishers in all (3: the guidance nodes)', 0, 100),
 )
 NS = 1_000_000_000
 
@@ -50,6 +52,7 @@ class DockingPlantNode(Node):
         params = declare(self, PARAMS)
         self._episode = load_section(params['episode_file'], 'docking', DockingEpisode)
         self._result_file = params['result_file']
+        self._min_publishers = params['min_publishers']
         init, _ = self._episode.draws()
         task = self._episode.task
         self._dt_ns = round(task.dt * NS)
@@ -72,6 +75,9 @@ class DockingPlantNode(Node):
         self._start_timer = self.create_timer(0.2, self._on_start)
 
     def _on_start(self) -> None:
+        if sum(self.count_publishers(command_topic(i)) for i in range(N_AGENTS)
+               ) < self._min_publishers:
+            return
         self._start_timer.cancel()
         self._publish_states()
         self._publish_control()

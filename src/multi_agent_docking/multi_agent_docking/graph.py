@@ -25,7 +25,8 @@ PACKAGE = 'multi_agent_docking'
 
 @dataclass
 class DockingGraph(EpisodeGraph):
-    """``setup`` is a :class:`~.core.episode.DockingEpisodeFile`."""
+    """``setup`` is a :class:`~.core.episode.DockingEpisodeFile`; ``node_params`` may hold
+    extra ``docking_plant`` parameters (``name:=value``)."""
 
     def run(self, timeout: float) -> GraphResult:
         """Run to the plant's verdict (or ``timeout`` wall seconds); always stops every node."""
@@ -43,7 +44,10 @@ class DockingGraph(EpisodeGraph):
                 self._start(PACKAGE, 'docking_guidance',
                             [*common, '-p', f'agent:={i}', '-r',
                              f'__node:=docking_guidance_{i}'], label=f'docking_guidance_{i}')
-            self._start(PACKAGE, 'docking_plant', [*common, '-p', f'result_file:={result_file}'])
+            plant = [*common, '-p', f'result_file:={result_file}']
+            for assignment in self.node_params.get('docking_plant', ()):
+                plant += ['-p', assignment]
+            self._start(PACKAGE, 'docking_plant', plant)
             cause = self._wait(result_file, start + timeout)
         finally:
             self.stop()

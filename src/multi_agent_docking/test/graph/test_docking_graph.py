@@ -18,7 +18,7 @@ from multi_agent_docking.graph import DockingGraph
 from multi_agent_docking.ros.messages import command_msg, command_topic
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
 
-SEED = 7         # the LQR's chasers 1 and 2 collide at 17 s: a short episode
+SEED = 6     # the LQR docks all three at 60.8 s: time for the saboteur's discovery
 
 
 def _inject_bad_commands(domain_id: int, stop: threading.Event) -> None:
@@ -40,8 +40,10 @@ def _inject_bad_commands(domain_id: int, stop: threading.Event) -> None:
 def test_graph_episode_equals_in_process_with_bad_commands_rejected(tmp_path):
     episode = DockingEpisode(seed=SEED, guidance='lqr')
     domain_id = random.SystemRandom().randint(100, 232)
+    # the plant starts once the saboteur is one of chaser 0's command publishers
     graph = DockingGraph(DockingEpisodeFile(episode), tmp_path, domain_id=domain_id,
-                         record=tmp_path / 'bag')
+                         record=tmp_path / 'bag',
+                         node_params={'docking_plant': ('min_publishers:=4',)})
     stop = threading.Event()
     saboteur = threading.Thread(target=_inject_bad_commands, args=(domain_id, stop))
     saboteur.start()
@@ -60,9 +62,9 @@ def test_graph_episode_equals_in_process_with_bad_commands_rejected(tmp_path):
     for key in ('min_distance', 'fuel_0', 'fuel_1', 'fuel_2'):
         assert row[key] == pytest.approx(expected[key], rel=1e-9)
     topics = {t.name: t.count for t in info(tmp_path / 'bag').topics}
-    assert topics.get('/docking/chaser_0/odom', 0) >= 10 * 17
-    assert topics.get('/docking/chaser_1/heard/chaser_2', 0) >= 17
-    assert topics.get('/docking/chaser_2/command', 0) >= 17
+    assert row['success'] and topics.get('/docking/chaser_0/odom', 0) >= 10 * 60
+    assert topics.get('/docking/chaser_1/heard/chaser_2', 0) >= 60
+    assert topics.get('/docking/chaser_2/command', 0) >= 60
 
 
 def test_a_campaign_run_on_the_ros_backend_is_the_in_process_run(tmp_path):
