@@ -1,5 +1,5 @@
 train_config:
-  frames: 3200000
+  frames: 7500000
   seed: 0
   envs: 400
   steps_per_update: 128
@@ -20,15 +20,15 @@ train_config:
   - 800000
   - 1800000
   - 2500000
-  - 3200000
+  - 7500000
   learning_rates:
   - 0.0003
   - 0.0003
   - 0.0003
-  - 0.0001
+  - 0.0003
 seed: 0
-frames: 3225600
-wall_s: 1242.2
+frames: 7526400
+wall_s: 2230.4
 torch: 2.13.0+cpu
 actors:
 - actor_0.pt
@@ -36,14 +36,14 @@ actors:
 - actor_2.pt
 curve: curve.csv
 final:
-  update: 63
-  frames: 3225600
-  wall_s: 1242.2
+  update: 147
+  frames: 7526400
+  wall_s: 2230.4
   stage: 4
-  lr: 0.0001
-  episodes: 1897
-  train_reward: 56.912090158739026
-  train_docked: 0.23668950975224037
-  train_collided: 0.7633104902477597
-  eval_reward: 149.13909912109375
-  eval_success: 0.43
+  lr: 0.0003
+  episodes: 1063
+  train_reward: 357.04403594654906
+  train_docked: 0.786453433678269
+  train_collided: 0.21354656632173094
+  eval_reward: 435.1485900878906
+  eval_success: 0.95
