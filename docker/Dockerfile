@@ -22,8 +22,8 @@ RUN useradd --uid 10001 --user-group --create-home --shell /bin/bash spacegnc \
 USER 10001:10001
 WORKDIR /opt/spacegnc
 
-# torch is pinned as the CPU build (torch==2.13.0+cpu in the lock), which PyTorch's CPU wheel
-# index serves, not PyPI (PyPI's 2.13.0 is the multi-GB CUDA build).
+# torch==2.13.0 (the lock) must resolve to the CPU build 2.13.0+cpu, which PyTorch's CPU wheel
+# index serves and pip prefers to PyPI's 2.13.0, the multi-GB CUDA build.
 ENV PIP_EXTRA_INDEX_URL=https://download.pytorch.org/whl/cpu
 
 # Dependencies first, in their own layer: a source change does not reinstall them.
