@@ -17,6 +17,7 @@ in-process runner, the Gymnasium env and the guidance node all feed it the one o
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -92,11 +93,22 @@ def save_policy(path: Path, actor_state: dict[str, torch.Tensor], meta: dict[str
 
 
 def load_policy(path: str | Path) -> Policy:
-    """Read and check a policy file; a bad one raises one ValueError naming what is wrong."""
+    """Read and check a policy file; a bad one raises one ValueError naming what is wrong.
+
+    Read once per file version: campaigns build a guidance per episode, and ``select_guidance``
+    checks the file before the node or the campaign builds from it.
+    """
     path = Path(path)
-    where = f'policy_file {path}'
     if not path.is_file():
-        raise ValueError(f'{where}: no such file')
+        raise ValueError(f'policy_file {path}: no such file')
+    stat = path.stat()
+    return _read_policy(path, stat.st_ino, stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=8)
+def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
+    """``load_policy`` of one version of the file (the stat fields are the cache key)."""
+    where = f'policy_file {path}'
     try:
         data = torch.load(path, map_location='cpu', weights_only=True)
     except Exception as exc:   # torch raises many kinds (pickle, zip, unsafe global)

@@ -11,6 +11,8 @@ from space_manipulator_dynamics.core.dataclass_io import from_dict
 
 from .config import TrainConfig
 
+CONFIG_NAME = 'train_motion_sync.yaml'
+
 
 def default_config() -> Path:
     """The package's ``config/train_motion_sync.yaml`` (installed share, or the source tree)."""
@@ -19,9 +21,6 @@ def default_config() -> Path:
         return Path(get_package_share_directory('drl_guidance')) / 'config' / CONFIG_NAME
     except (ImportError, LookupError):
         return Path(__file__).resolve().parents[2] / 'config' / CONFIG_NAME
-
-
-CONFIG_NAME = 'train_motion_sync.yaml'
 
 
 def register(trainers: argparse._SubParsersAction) -> None:

@@ -42,6 +42,17 @@ from .curve import plot_training_curve
 from .imitation import ExpertLabels, warm_start
 
 PROGRESS_FIELDS = ('episode', 'timesteps', 'return', 'length', 'final_inside', 'wall_s')
+IMITATION_FIELDS = ('round', 'roll_out', 'samples', 'actor_mse', 'critic_mse', 'mean_return')
+
+
+def _append_row(path: Path, fields: tuple[str, ...], row: dict[str, Any]) -> None:
+    """One CSV row (absent fields empty), the header first when the file is new."""
+    new = not path.is_file()
+    with path.open('a', newline='') as stream:
+        writer = csv.DictWriter(stream, fields, restval='')
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
 
 
 def make_venv(config: TrainConfig) -> VecEnv:
@@ -143,10 +154,13 @@ class TrainingRun:
         self.out.mkdir(parents=True, exist_ok=True)
         path.write_text(yaml.safe_dump(to_dict(self.config), sort_keys=False))
 
+    def _checkpoint_metas(self) -> list[Path]:
+        """The checkpoints' ``ppo_N.json``, oldest first."""
+        return sorted(self.checkpoints.glob('ppo_*.json'),
+                      key=lambda p: int(p.stem.split('_')[1]))
+
     def latest_checkpoint(self) -> tuple[Path, dict[str, Any]] | None:
-        found = sorted(self.checkpoints.glob('ppo_*.json'),
-                       key=lambda p: int(p.stem.split('_')[1]))
-        for meta in reversed(found):
+        for meta in reversed(self._checkpoint_metas()):
             model = meta.with_suffix('.zip')
             if model.is_file():
                 return model, json.loads(meta.read_text())
@@ -159,8 +173,7 @@ class TrainingRun:
         model.save(path)
         meta = {'timesteps': steps, 'episodes': episodes, 'wall_s': round(wall, 1)}
         path.with_suffix('.json').write_text(json.dumps(meta))
-        for old in sorted(self.checkpoints.glob('ppo_*.json'),
-                          key=lambda p: int(p.stem.split('_')[1]))[:-2]:
+        for old in self._checkpoint_metas()[:-2]:
             old.with_suffix('.zip').unlink(missing_ok=True)
             old.unlink()
         self.plot()
@@ -172,12 +185,7 @@ class TrainingRun:
             return sum(1 for _ in csv.DictReader(stream))
 
     def log_episode(self, row: dict[str, Any]) -> None:
-        new = not self.progress.is_file()
-        with self.progress.open('a', newline='') as stream:
-            writer = csv.DictWriter(stream, PROGRESS_FIELDS)
-            if new:
-                writer.writeheader()
-            writer.writerow(row)
+        _append_row(self.progress, PROGRESS_FIELDS, row)
 
     def truncate_progress(self, timesteps: int) -> None:
         """Drop the episodes logged after the checkpoint a resume starts from."""
@@ -209,15 +217,11 @@ class TrainingRun:
         """Run the imitation warm start and save its model; returns its wall time."""
         start = time.perf_counter()
         path = self.out / 'imitation.csv'
-        with path.open('w', newline='') as stream:
-            stream.write('round,roll_out,samples,actor_mse,critic_mse,mean_return\n')
+        path.unlink(missing_ok=True)
         bar = tqdm(total=self.config.imitation.rounds + 1, desc='imitation', unit='round')
 
         def report(row: dict) -> None:
-            with path.open('a') as stream:
-                stream.write(','.join(str(row.get(k, '')) for k in (
-                    'round', 'roll_out', 'samples', 'actor_mse', 'critic_mse',
-                    'mean_return')) + '\n')
+            _append_row(path, IMITATION_FIELDS, row)
             bar.update(1)
             bar.set_postfix(mean_return=f'{row["mean_return"]:.2f}')
 
