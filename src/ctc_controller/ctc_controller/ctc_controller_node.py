@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.ros.conversions import (
     MessageRejected,
@@ -24,6 +23,7 @@ from space_manipulator_dynamics.ros.conversions import (
     wrench_msg,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -40,7 +40,7 @@ PARAMS = (
 )
 
 
-class CtcControllerNode(Node):
+class CtcControllerNode(GraphNode):
     """Computed-torque controller: navigation states + set-point -> efforts."""
 
     def __init__(self) -> None:

@@ -15,7 +15,6 @@ import numpy as np
 import pinocchio as pin
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.ros.conversions import (
     MessageRejected,
@@ -26,6 +25,7 @@ from space_manipulator_dynamics.ros.conversions import (
     segment_msg,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -45,7 +45,7 @@ PARAMS = (
 )
 
 
-class GuidanceNode(Node):
+class GuidanceNode(GraphNode):
     """Runs one guidance law (the classical baseline, or a policy) on navigation states."""
 
     def __init__(self) -> None:

@@ -22,7 +22,6 @@ from drl_guidance.core.task import pose_errors
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.model import ServicerModel
 from space_manipulator_dynamics.ros.conversions import (
@@ -33,6 +32,7 @@ from space_manipulator_dynamics.ros.conversions import (
     seconds_from_ns,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import ALIVE_QOS, EPISODE_QOS
@@ -50,7 +50,7 @@ PARAMS = (
 )
 
 
-class EpisodeMonitorNode(Node):
+class EpisodeMonitorNode(GraphNode):
     """Judges one episode from the true states."""
 
     def __init__(self) -> None:
@@ -77,7 +77,8 @@ class EpisodeMonitorNode(Node):
             self.create_subscription(
                 Empty, f'episode/alive/{name}', lambda _msg: None, ALIVE_QOS,
                 event_callbacks=SubscriptionEventCallbacks(
-                    liveliness=lambda info, name=name: self._on_liveliness(name, info)))
+                    liveliness=lambda info, name=name: self._on_liveliness(name, info),
+                    use_default_callbacks=False))
         for key, msg_type, topic, parse in (
                 ('ee', PoseStamped, 'servicer/ee/pose',
                  lambda m: se3_from_pose(m.pose, 'servicer/ee/pose')),

@@ -23,8 +23,8 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
-from rclpy.node import Node
 from rclpy.topic_endpoint_info import TopicEndpointInfo
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 
@@ -49,7 +49,7 @@ ARRAY_PARAMS = (
 )
 
 
-class RecorderNode(Node):
+class RecorderNode(GraphNode):
     """Records discovered topics, raw, to one bag."""
 
     def __init__(self, **kwargs) -> None:

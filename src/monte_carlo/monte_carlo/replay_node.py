@@ -22,10 +22,10 @@ from builtin_interfaces.msg import Time
 from rclpy.duration import Duration
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.params import Param, declare
 
 from .bags import info, read_messages
@@ -45,7 +45,7 @@ PARAMS = (
 ACK_TIMEOUT = 5.0   # s, at the end, for reliable subscribers to acknowledge the last messages
 
 
-class ReplayNode(Node):
+class ReplayNode(GraphNode):
     """Publishes one bag's messages with their recorded timing."""
 
     def __init__(self, **kwargs) -> None:

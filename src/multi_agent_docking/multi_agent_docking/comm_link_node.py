@@ -13,9 +13,9 @@ from typing import Any
 
 import torch
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from space_manipulator_dynamics.ros.conversions import MessageRejected, ns_from_stamp
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -30,7 +30,7 @@ PARAMS = (Param('episode_file', '', 'episode YAML written by spacegnc launch doc
 NS = 1_000_000_000
 
 
-class CommLinkNode(Node):
+class CommLinkNode(GraphNode):
     """The six inter-agent links of one episode."""
 
     def __init__(self, **kwargs: Any) -> None:

@@ -15,9 +15,9 @@ from typing import Any
 
 import torch
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from space_manipulator_dynamics.ros.conversions import MessageRejected, ns_from_stamp
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -46,7 +46,7 @@ PARAMS = (
 NS = 1_000_000_000
 
 
-class DockingGuidanceNode(Node):
+class DockingGuidanceNode(GraphNode):
     """One chaser's decentralised guidance."""
 
     def __init__(self, **kwargs: Any) -> None:

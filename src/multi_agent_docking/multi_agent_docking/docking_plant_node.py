@@ -16,7 +16,6 @@ from typing import Any
 
 import torch
 from geometry_msgs.msg import WrenchStamped
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from space_manipulator_dynamics.ros.conversions import (
     MessageRejected,
@@ -24,6 +23,7 @@ from space_manipulator_dynamics.ros.conversions import (
     stamp_from_ns,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -44,7 +44,7 @@ PARAMS = (
 NS = 1_000_000_000
 
 
-class DockingPlantNode(Node):
+class DockingPlantNode(GraphNode):
     """The chasers and the target of one episode, stepped when the three commands arrive."""
 
     def __init__(self, **kwargs: Any) -> None:

@@ -18,7 +18,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose, PoseStamped, Twist
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from rclpy.publisher import Publisher
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.ros.conversions import (
@@ -30,6 +29,7 @@ from space_manipulator_dynamics.ros.conversions import (
     xyzquat_from_pose,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
@@ -52,7 +52,7 @@ KINDS = ('nan', 'size', 'names', 'stamp')     # the kinds of MessageRejected
 Measure = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
-class NavNoiseNode(Node):
+class NavNoiseNode(GraphNode):
     """Navigation measurement models between the true-state topics and guidance."""
 
     def __init__(self, **kwargs: Any) -> None:

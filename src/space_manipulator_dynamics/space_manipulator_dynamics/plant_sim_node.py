@@ -1,9 +1,9 @@
 """plant_sim: the true servicer as a node; the graph's clock.
 
-Lockstep (default): publish ``/clock`` and the states of tick k, then integrate to k+1 only
-when the joint effort and base wrench stamped k have both arrived, so an episode is
-deterministic and runs as fast as the graph answers. Realtime: tick on the wall clock at the
-control rate, holding the newest effort (zero-order hold) for at most ``deadline_ticks``.
+Lockstep (default): publish the states of tick k (and ``/clock`` every ``clock_period``), then
+integrate to k+1 only when the joint effort and base wrench stamped k have both arrived, so an
+episode is deterministic and runs as fast as the graph answers. Realtime: tick on the wall clock
+at the control rate, holding the newest effort (zero-order hold) for at most ``deadline_ticks``.
 
 Either way, a controller that stops answering (no efforts for ``effort_timeout`` wall seconds in
 lockstep, past the deadline in realtime) sends the plant to a safe hold: arm brakes on, base
@@ -21,7 +21,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
@@ -40,6 +39,7 @@ from .ros.conversions import (
     wrench_array,
 )
 from .ros.episode_file import load_section
+from .ros.graph_node import GraphNode
 from .ros.markers import marker_array
 from .ros.node_main import run
 from .ros.params import Param, declare
@@ -61,6 +61,9 @@ PARAMS = (
           'before the controller counts as lost (armed by the first effort)', 0.1, 600.0),
     Param('deadline_ticks', 3, 'realtime: ticks an effort is held before the controller counts '
           'as lost', 1, 100),
+    Param('clock_period', 0.1, 'sim seconds between two /clock messages, a multiple of the '
+          'control period (gazebo_ros publishes at 10 Hz too): every sim-time node handles each '
+          'one, and lockstep nodes go by message stamps', 0.0, 10.0),
     Param('marker_period', 0.1, 'sim seconds between two servicer/markers scenes (0: none)',
           0.0, 100.0),
     Param('stats_file', '', 'JSON file for state-to-effort latencies and deadline misses, '
@@ -68,7 +71,7 @@ PARAMS = (
 )
 
 
-class PlantSimNode(Node):
+class PlantSimNode(GraphNode):
     """True servicer dynamics; publishes the clock and the true states."""
 
     def __init__(self, **kwargs) -> None:
@@ -101,6 +104,7 @@ class PlantSimNode(Node):
                                                    EPISODE_QOS)
         self._base_odom = self.create_publisher(Odometry, 'servicer/base/odom', EPISODE_QOS)
         self._ee_pose = self.create_publisher(PoseStamped, 'servicer/ee/pose', EPISODE_QOS)
+        self._clock_ticks = max(1, round(params['clock_period'] * 1e9 / self._dt_ns))
         self._marker_ticks = round(params['marker_period'] * 1e9 / self._dt_ns)
         if self._marker_ticks:
             self._visuals = ServicerVisuals(servicer)
@@ -253,7 +257,8 @@ class PlantSimNode(Node):
         plant = self._plant
         q, v = plant.q, plant.v
         arm_q, arm_v = plant.servicer.layout.arm_q, plant.servicer.layout.arm_v
-        self._clock_out.publish(Clock(clock=stamp))
+        if self._tick % self._clock_ticks == 0:
+            self._clock_out.publish(Clock(clock=stamp))
         self._joint_states.publish(joint_state_msg(ns, self._names, q[arm_q], v[arm_v]))
         self._base_odom.publish(odometry_msg(ns, 'world', 'base', q[:7], v[:6]))
         self._ee_pose.publish(pose_stamped_msg(ns, 'world', plant.servicer.ee_placement(q)))

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from space_manipulator_dynamics.ros.conversions import (
     ns_from_stamp,
@@ -17,6 +16,7 @@ from space_manipulator_dynamics.ros.conversions import (
     pose_stamped_msg,
 )
 from space_manipulator_dynamics.ros.episode_file import load_section
+from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.markers import marker_array
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
@@ -30,7 +30,7 @@ PARAMS = (
 )
 
 
-class TargetSimNode(Node):
+class TargetSimNode(GraphNode):
     """Torque-free target, stepped on the plant's clock."""
 
     def __init__(self) -> None:
