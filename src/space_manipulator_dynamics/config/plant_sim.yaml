@@ -4,3 +4,5 @@
     episode_file: ''
     mode: lockstep
     start_delay: 0.5
+    clock_period: 0.1
+    marker_period: 0.1
