@@ -2,8 +2,10 @@
 
 Runs the six node processes of one episode (like ``spacegnc launch``) and prints, with the
 machine: lockstep, median over ``--repeats`` episodes of simulated / wall seconds (start-up
-excluded: timed from the plant's first tick to the verdict); realtime at 100 Hz, the plant's
-state-to-effort latency p50 / p99 (tick published -> effort for it received) and deadline misses.
+excluded: timed from the plant's first tick to the verdict), without and with the recorder (its
+overhead on the episode's wall time; messages dropped: true-state ticks missing from the bag);
+realtime at 100 Hz, the plant's state-to-effort latency p50 / p99 (tick published -> effort for
+it received) and deadline misses.
 
     source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/graph_episode.py
 """
@@ -22,20 +24,27 @@ from pathlib import Path
 import numpy as np
 from drl_guidance.core.motion_sync import episode_setup, sample_scenario
 from machine import describe
+from monte_carlo.bags import info
 from monte_carlo.graph import EpisodeGraph
 
 STAMP = re.compile(r'\[(\d+\.\d+)\] \[plant_sim\]: (lockstep|realtime) start')
 
 
-def lockstep(duration: float, run_dir: Path) -> float:
-    """Simulated seconds per wall second, from the first tick to the verdict."""
+def lockstep(duration: float, run_dir: Path, record: bool = False) -> tuple[float, int]:
+    """Simulated seconds per wall second, from the first tick to the verdict; and (recording)
+    how many ticks of ``servicer/joint_states`` the bag lacks."""
     setup = episode_setup(replace(sample_scenario(np.random.default_rng(0)), duration=duration))
-    outcome = EpisodeGraph(setup, run_dir).run(timeout=duration * 20 + 120)
+    bag = run_dir / 'bag' if record else None
+    outcome = EpisodeGraph(setup, run_dir, record=bag).run(timeout=duration * 20 + 120)
     if outcome.result is None:
         raise RuntimeError(f'no verdict: {outcome.cause}')
     started = float(STAMP.search(outcome.logs['plant_sim']).group(1))
     finished = (run_dir / 'result.json').stat().st_mtime
-    return duration / (finished - started)
+    dropped = 0
+    if bag is not None:
+        counts = {topic.name: topic.count for topic in info(bag).topics}
+        dropped = round(duration / setup.plant.config.dt) + 1 - counts['/servicer/joint_states']
+    return duration / (finished - started), dropped
 
 
 def realtime(duration: float, run_dir: Path) -> dict:
@@ -56,11 +65,17 @@ def main() -> None:
     args = parser.parse_args()
     print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}')
     with tempfile.TemporaryDirectory() as tmp:
-        factors = [lockstep(args.duration, Path(tmp) / f'lockstep{i}')
+        factors = [lockstep(args.duration, Path(tmp) / f'lockstep{i}')[0]
                    for i in range(args.repeats)]
         median = statistics.median(factors)
         print(f'lockstep: {args.duration:.0f} s episodes, median {median:.1f}x real time '
               f'(runs: {", ".join(f"{f:.1f}" for f in factors)})')
+        recorded = [lockstep(args.duration, Path(tmp) / f'recorded{i}', record=True)
+                    for i in range(args.repeats)]
+        with_bag = statistics.median(factor for factor, _ in recorded)
+        print(f'recorder: lockstep median {with_bag:.1f}x real time while recording, overhead '
+              f'{(median / with_bag - 1) * 100:.0f} % of the episode wall time; ticks missing '
+              f'from the bags: {", ".join(str(dropped) for _, dropped in recorded)}')
         stats = realtime(args.duration, Path(tmp) / 'realtime')
     latencies = np.array(stats['latencies_s']) * 1e3
     print(f'realtime: {args.duration:.0f} s at 100 Hz, {stats["ticks"]} ticks, state->effort '
