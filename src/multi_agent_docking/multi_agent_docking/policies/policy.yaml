@@ -1,5 +1,5 @@
 train_config:
-  frames: 7500000
+  frames: 16000000
   seed: 0
   envs: 400
   steps_per_update: 128
@@ -20,15 +20,15 @@ train_config:
   - 800000
   - 1800000
   - 2500000
-  - 7500000
+  - 16000000
   learning_rates:
   - 0.0003
   - 0.0003
   - 0.0003
-  - 0.0003
+  - 0.0001
 seed: 0
-frames: 7526400
-wall_s: 2230.4
+frames: 16025600
+wall_s: 4296.8
 torch: 2.13.0+cpu
 actors:
 - actor_0.pt
@@ -36,14 +36,14 @@ actors:
 - actor_2.pt
 curve: curve.csv
 final:
-  update: 147
-  frames: 7526400
-  wall_s: 2230.4
+  update: 313
+  frames: 16025600
+  wall_s: 4296.8
   stage: 4
-  lr: 0.0003
-  episodes: 1063
-  train_reward: 357.04403594654906
-  train_docked: 0.786453433678269
-  train_collided: 0.21354656632173094
-  eval_reward: 435.1485900878906
-  eval_success: 0.95
+  lr: 0.0001
+  episodes: 1062
+  train_reward: 443.168924362197
+  train_docked: 0.9265536723163842
+  train_collided: 0.07250470809792843
+  eval_reward: 478.0877380371094
+  eval_success: 0.995
