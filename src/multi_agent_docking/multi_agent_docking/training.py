@@ -9,9 +9,9 @@ hyper-parameters (400 environments x 128 steps = 51 200 frames per update, gamma
 lambda 0.9, clip 0.14, entropy 0.001, critic coefficient 1) and the curriculum of Tables
 VIII-IX scaled to the run's frame budget (or at ``--stage-ends`` with ``--learning-rates``).
 
-The main deviation from the paper, so that a CPU's frames go to avoidance rather than to finding
-the ports: ``--init lqr`` (the default) first fits the actors' means to the LQR baseline by behaviour
-cloning on LQR rollouts of the training simulator (seconds), so MAPPO starts from a controller
+The main deviation from the paper, so that a CPU's frames go to avoidance rather than to
+finding the ports: ``--init lqr`` (the default) first fits the actors' means to the LQR
+baseline by behaviour cloning on LQR rollouts of the training simulator (seconds), so MAPPO starts from a controller
 that docks and spends its frames on what the LQR lacks (avoiding the other chasers, fuel).
 ``--init random`` is the paper's start.
 
