@@ -11,8 +11,9 @@ VIII-IX scaled to the run's frame budget (or at ``--stage-ends`` with ``--learni
 
 The main deviation from the paper, so that a CPU's frames go to avoidance rather than to
 finding the ports: ``--init lqr`` (the default) first fits the actors' means to the LQR
-baseline by behaviour cloning on LQR rollouts of the training simulator (seconds), so MAPPO starts from a controller
-that docks and spends its frames on what the LQR lacks (avoiding the other chasers, fuel).
+baseline by behaviour cloning on LQR rollouts of the training simulator (seconds), so MAPPO
+starts from a controller that docks and spends its frames on what the LQR lacks (avoiding the
+other chasers, fuel).
 ``--init random`` is the paper's start.
 
 Every update writes ``log.csv`` (frames, stage, training and evaluation statistics) and a
