@@ -60,5 +60,5 @@ def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_pa
     assert again['cause'] == original['cause']
     for key in ('t', 'along', 'across', 'attitude'):
         np.testing.assert_array_equal(again[key], original[key])
-    assert again['first_entry'] == original['first_entry']
+    np.testing.assert_equal(again['first_entry'], original['first_entry'])   # NaN: never in
     assert again['min_singular_value'] == original['min_singular_value']
