@@ -59,7 +59,7 @@ PARAMS = (
           0.0, 100.0),
     Param('effort_timeout', 10.0, 'lockstep: wall seconds without the efforts of the current '
           'tick before the controller counts as lost (armed by the first effort; above the '
-          'seconds DDS takes to send a late-joining recorder a topic\'s history)', 0.1, 600.0),
+          'seconds DDS takes to send a late-joining recorder the history of a topic)', 0.1, 600.0),
     Param('deadline_ticks', 3, 'realtime: ticks an effort is held before the controller counts '
           'as lost', 1, 100),
     Param('clock_period', 0.1, 'sim seconds between two /clock messages, a multiple of the '
