@@ -101,6 +101,8 @@ class EpisodeGraph:
                 if name == 'plant_sim':           # nav_noise, the monitor (and the recorder)
                     args += ['-p', f'min_subscribers:={2 + (self.record is not None)}',
                              '-p', 'max_lead:=0.5']
+                    if self.record is not None:
+                        args += ['-p', 'recorder:=recorder']
                 for assignment in self.node_params.get(name, ()):
                     args += ['-p', assignment]
                 self._start(package, name, args)

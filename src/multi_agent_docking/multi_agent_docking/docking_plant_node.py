@@ -27,6 +27,7 @@ from space_manipulator_dynamics.ros.graph_node import GraphNode
 from space_manipulator_dynamics.ros.node_main import run
 from space_manipulator_dynamics.ros.params import Param, declare
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.recorder_gate import recorder_listens
 from space_manipulator_dynamics.ros.rejections import Rejections
 
 from .core.config import N_AGENTS
@@ -38,6 +39,8 @@ from .ros.messages import TARGET, command_array, command_topic, planar_msg, stat
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
     Param('result_file', '', 'where to write the verdict row (JSON); empty: none'),
+    Param('recorder', '', 'step 0 waits until the node of this name subscribes to every topic '
+          'that has a publisher (the launcher names its recorder; "" = none)'),
     Param('min_publishers', 3, 'step 0 waits until the three command topics have this many '
           'publishers in all (3: the guidance nodes)', 0, 100),
 )
@@ -53,6 +56,7 @@ class DockingPlantNode(GraphNode):
         self._episode = load_section(params['episode_file'], 'docking', DockingEpisode)
         self._result_file = params['result_file']
         self._min_publishers = params['min_publishers']
+        self._recorder = params['recorder']
         init, _ = self._episode.draws()
         task = self._episode.task
         self._dt_ns = round(task.dt * NS)
@@ -76,7 +80,7 @@ class DockingPlantNode(GraphNode):
 
     def _on_start(self) -> None:
         if sum(self.count_publishers(command_topic(i)) for i in range(N_AGENTS)
-               ) < self._min_publishers:
+               ) < self._min_publishers or not recorder_listens(self, self._recorder):
             return
         self._start_timer.cancel()
         self._publish_states()

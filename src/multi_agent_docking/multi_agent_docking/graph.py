@@ -45,6 +45,8 @@ class DockingGraph(EpisodeGraph):
                             [*common, '-p', f'agent:={i}', '-r',
                              f'__node:=docking_guidance_{i}'], label=f'docking_guidance_{i}')
             plant = [*common, '-p', f'result_file:={result_file}']
+            if self.record is not None:
+                plant += ['-p', 'recorder:=recorder']
             for assignment in self.node_params.get('docking_plant', ()):
                 plant += ['-p', assignment]
             self._start(PACKAGE, 'docking_plant', plant)

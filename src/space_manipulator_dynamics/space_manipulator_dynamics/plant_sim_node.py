@@ -44,6 +44,7 @@ from .ros.markers import marker_array
 from .ros.node_main import run
 from .ros.params import Param, declare
 from .ros.qos import EPISODE_QOS
+from .ros.recorder_gate import recorder_listens
 from .ros.rejections import Rejections
 
 PARAMS = (
@@ -54,6 +55,8 @@ PARAMS = (
           'publishing tick 0 (DDS discovery of the other subscribers)', 0.0, 10.0),
     Param('min_subscribers', 0, 'tick 0 waits until servicer/joint_states has this many '
           'subscribers (navigation, monitor, recorder: nothing of the episode is missed)', 0, 100),
+    Param('recorder', '', 'tick 0 waits until the node of this name subscribes to every topic '
+          'that has a publisher (the launcher names its recorder; "" = none)'),
     Param('max_lead', 0.0, 'lockstep: sim seconds the plant may run ahead of the last sample '
           'the monitor judged, so that no listener falls behind the history (0: off)',
           0.0, 100.0),
@@ -120,6 +123,7 @@ class PlantSimNode(GraphNode):
         self.create_subscription(DiagnosticArray, 'episode/status', self._on_status, EPISODE_QOS)
         self._start_delay = params['start_delay']
         self._min_subscribers = params['min_subscribers']
+        self._recorder = params['recorder']
         self._waited = 0.0
         self._start_timer = self.create_timer(0.05, self._on_start_timer)
         self._tick_timer = None
@@ -132,7 +136,8 @@ class PlantSimNode(GraphNode):
     def _on_start_timer(self) -> None:
         """Tick 0 goes out once the controller talks and the state's listeners are there."""
         if (self.count_publishers('control/joint_effort') == 0
-                or self.count_subscribers('servicer/joint_states') < self._min_subscribers):
+                or self.count_subscribers('servicer/joint_states') < self._min_subscribers
+                or not recorder_listens(self, self._recorder)):
             return
         self._waited += 0.05
         if self._waited < self._start_delay:
