@@ -33,6 +33,8 @@ def generate_launch_description() -> LaunchDescription:
         parameters = {'episode_file': episode_file, 'use_sim_time': name != 'plant_sim'}
         if name in ('plant_sim', 'ctc_controller'):
             parameters['mode'] = mode
+        if name == 'plant_sim':         # tick 0 waits for the recorder, when there is one
+            parameters['recorder'] = PythonExpression(["'recorder' if '", record, "' else ''"])
         if name == 'episode_monitor':
             parameters['result_file'] = LaunchConfiguration('result_file')
         nodes.append(Node(package=package, executable=name, name=name, output='screen',
