@@ -29,7 +29,13 @@ from . import campaign_command
 from .bags.commands import bag_info, bag_play
 from .core.episode import EpisodeResult, run_episode
 from .figures import plot_ee_errors
-from .graph import EPISODE_NODES, EpisodeGraph, executable, write_episode_file
+from .graph import (
+    EPISODE_NODES,
+    EpisodeGraph,
+    executable,
+    launch_options,
+    write_episode_file,
+)
 
 #: Modules with ``register(subparsers)`` adding one ``spacegnc train SYSTEM`` each.
 TRAINERS = ('drl_guidance.training.command', 'multi_agent_docking.training')
@@ -90,10 +96,7 @@ def _launch(args: argparse.Namespace) -> int:
     if args.write_only:
         print(f'episode file: {write_episode_file(setup, out)}')
         return 0
-    graph = EpisodeGraph(setup, out, **({'domain_id': args.domain_id}
-                                        if args.domain_id is not None else {}),
-                         mode=args.mode,
-                         record=Path(args.record).resolve() if args.record else None)
+    graph = EpisodeGraph(setup, out, mode=args.mode, **launch_options(args))
     print(f'launching the episode graph on ROS_DOMAIN_ID {graph.domain_id} '
           f'({len(EPISODE_NODES)} nodes{", recording" if args.record else ""}), logs in {out}')
     outcome = graph.run(timeout=args.timeout)

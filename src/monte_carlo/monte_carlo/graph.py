@@ -8,6 +8,7 @@ process (SIGINT, then SIGKILL after a grace period): nothing is left behind.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import random
@@ -48,6 +49,15 @@ def write_episode_file(setup: EpisodeSetup, run_dir: Path) -> Path:
     path = run_dir / 'episode.yaml'
     path.write_text(yaml.safe_dump(to_dict(setup), sort_keys=False))
     return path
+
+
+def launch_options(args: argparse.Namespace) -> dict:
+    """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id`` and ``--record``
+    (a fresh domain when none is given)."""
+    options = {'record': Path(args.record).resolve() if args.record else None}
+    if args.domain_id is not None:
+        options['domain_id'] = args.domain_id
+    return options
 
 
 def fresh_domain_id() -> int:

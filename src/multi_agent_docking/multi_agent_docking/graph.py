@@ -15,7 +15,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from monte_carlo.graph import EpisodeGraph, GraphResult, write_episode_file
+from monte_carlo.graph import EpisodeGraph, GraphResult, launch_options, write_episode_file
 
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode, DockingEpisodeFile
@@ -61,9 +61,7 @@ def launch(args: argparse.Namespace) -> int:
     """``spacegnc launch docking``: one episode of seed ``--seed`` with the shipped actors."""
     episode = DockingEpisode(seed=args.seed)
     out = Path(args.out)
-    graph = DockingGraph(DockingEpisodeFile(episode), out,
-                         **({'domain_id': args.domain_id} if args.domain_id is not None else {}),
-                         record=Path(args.record).resolve() if args.record else None)
+    graph = DockingGraph(DockingEpisodeFile(episode), out, **launch_options(args))
     print(f'launching the docking graph (seed {args.seed}) on ROS_DOMAIN_ID {graph.domain_id}'
           f' ({N_AGENTS + 2} nodes{", recording" if args.record else ""}), logs in {out}')
     outcome = graph.run(timeout=args.timeout)
