@@ -24,10 +24,11 @@ class DockingEnv(EnvBase):
     """``batch`` docking environments stepped together."""
 
     def __init__(self, batch: int, task: TaskConfig, reward: RewardConfig, seed: int,
-                 reward_scale: float = 1.0) -> None:
-        """:param reward_scale: the rewards are returned times this (learning only)."""
+                 reward_scale: float = 1.0, heard_sigma: float = 0.0) -> None:
+        """:param reward_scale: the rewards are returned times this (learning only).
+        :param heard_sigma: see :class:`.core.train_sim.TrainingSim`."""
         super().__init__(batch_size=torch.Size([batch]), device='cpu')
-        self.sim = TrainingSim(batch, task, reward, seed)
+        self.sim = TrainingSim(batch, task, reward, seed, heard_sigma)
         self.reward_scale = reward_scale
         b, n = batch, N_AGENTS
         flag = Categorical(2, shape=(b, 1), dtype=torch.bool)

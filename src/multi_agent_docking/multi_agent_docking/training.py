@@ -14,7 +14,14 @@ finding the ports: ``--init lqr`` (the default) first fits the actors' means to 
 baseline by behaviour cloning on LQR rollouts of the training simulator (seconds), so MAPPO
 starts from a controller that docks and spends its frames on what the LQR lacks (avoiding the
 other chasers, fuel).
-``--init random`` is the paper's start.
+``--init random`` is the paper's start; ``--init DIR`` starts from the actors of an exported
+policy folder (fine-tuning), with a fresh critic that trains alone for ``--critic-warmup``
+updates before the actors move (a random critic's advantages would first undo them).
+
+Options not in the paper, for fine-tuning under the evaluation's conditions: ``--heard-noise``
+(white noise on what the agents hear of each other, :class:`.core.train_sim.TrainingSim`) and
+``--action-penalty`` (Table V's P, 100, replaced in every stage; eq. (3)'s a^T P a on the force
+in N is at most 0.005 per step at P = 100, too small to shape fuel use).
 
 Every update writes ``log.csv`` (frames, stage, training and evaluation statistics) and a
 checkpoint (``checkpoint.pt``: networks, optimiser, counters); ``--resume`` continues from it.
@@ -30,7 +37,7 @@ import argparse
 import csv
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -45,11 +52,20 @@ from torchrl.objectives import ClipPPOLoss, ValueEstimators
 from tqdm import tqdm
 
 from .core.comm import CommConfig
-from .core.config import CURRICULUM, N_AGENTS, TaskConfig, stage_at, stage_for, task_for
+from .core.config import (
+    CURRICULUM,
+    N_AGENTS,
+    RewardConfig,
+    Stage,
+    TaskConfig,
+    stage_at,
+    stage_for,
+    task_for,
+)
 from .core.evaluation import evaluate
 from .core.lqr import LqrController
 from .core.observation import OBS_SIZE, STATE_SIZE
-from .core.policy import ACTION_SIZE, HIDDEN, PolicyController, make_actor
+from .core.policy import ACTION_SIZE, HIDDEN, PolicyController, load_actor, make_actor
 from .core.train_sim import TrainingSim
 from .env import DockingEnv
 from .figures import plot_training_curve
@@ -76,7 +92,10 @@ class TrainConfig:
     max_grad_norm: float = 1.0       # not in the paper
     eval_every: int = 2
     eval_episodes: int = 200
-    init: str = 'lqr'
+    init: str = 'lqr'                # 'lqr', 'random' or an exported policy folder
+    critic_warmup: int = 0           # updates training only the critic (for init from a folder)
+    heard_noise: float = 0.0         # max sigma of the heard-position noise, m (not in the paper)
+    action_penalty: float = 0.0      # P of eq. (3) in every stage; 0: Table V's
     bc_steps: int = 1500
     reward_scale: float = 0.01       # not in the paper: the loss sees r * scale (eq. 3 as is)
     stage_ends: tuple[int, ...] = ()   # cumulative frames ending each stage; (): paper's shares
@@ -95,8 +114,12 @@ class TrainConfig:
                                     or min(self.learning_rates) <= 0):
             raise ValueError(f'learning_rates: need {len(CURRICULUM)} positive rates, '
                              f'got {list(self.learning_rates)}')
-        if self.init not in ('lqr', 'random'):
-            raise ValueError(f"init: must be 'lqr' or 'random', got {self.init!r}")
+        if self.init not in ('lqr', 'random') and not Path(self.init).is_dir():
+            raise ValueError(f"init: must be 'lqr', 'random' or a policy folder, got "
+                             f'{self.init!r}')
+        for name in ('critic_warmup', 'heard_noise', 'action_penalty'):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f'{name}: must be >= 0, got {getattr(self, name)}')
 
     @property
     def frames_per_update(self) -> int:
@@ -144,6 +167,17 @@ def export_actors(policy: ProbabilisticActor) -> list[nn.Sequential]:
                                for layer in params.keys() for name in ('weight', 'bias')})
         actors.append(actor.eval())
     return actors
+
+
+def import_actors(policy: ProbabilisticActor, actors: list[nn.Module]) -> None:
+    """The inverse of :func:`export_actors`: agent ``i``'s slice from ``actors[i]``."""
+    params = actor_mlp(policy).params
+    with torch.no_grad():
+        for i, actor in enumerate(actors):
+            state = actor.state_dict()
+            for layer in params.keys():
+                for name in ('weight', 'bias'):
+                    params[layer][name][i].copy_(state[f'{layer}.{name}'])
 
 
 # --- behaviour cloning of the LQR (the --init lqr warm start) -------------------------------
@@ -237,9 +271,13 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         loss = clone_lqr(policy, task, cfg)
         wall = time.perf_counter() - start
         print(f'behaviour cloning of the LQR: loss {loss:.4f} in {wall:.1f} s')
+    elif cfg.init != 'random':
+        import_actors(policy, [load_actor(Path(cfg.init) / f'actor_{i}.pt')
+                               for i in range(N_AGENTS)])
     stage = stage_for(frames, cfg.frames, cfg.stage_ends)
-    env = DockingEnv(cfg.envs, task_for(stage, task), stage.reward, cfg.seed + 1000 * update,
-                     reward_scale=cfg.reward_scale)
+    env = DockingEnv(cfg.envs, task_for(stage, task), stage_reward(stage, cfg),
+                     cfg.seed + 1000 * update, reward_scale=cfg.reward_scale,
+                     heard_sigma=cfg.heard_noise)
     collector = Collector(env, policy, frames_per_batch=cfg.frames_per_update, total_frames=-1,
                           auto_register_policy_transforms=False)
     running = torch.zeros(cfg.envs)
@@ -249,7 +287,7 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     while update < cfg.updates:
         start = time.perf_counter()
         stage = stage_for(frames, cfg.frames, cfg.stage_ends)
-        env.sim.configure(task_for(stage, task), stage.reward)
+        env.sim.configure(task_for(stage, task), stage_reward(stage, cfg))
         lr = (cfg.learning_rates[stage.number - 1] if cfg.learning_rates
               else stage.learning_rate)
         for group in optimiser.param_groups:
@@ -264,7 +302,9 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         for _ in range(cfg.epochs):
             for idx in torch.randperm(len(flat)).split(cfg.minibatch):
                 terms = loss_module(flat[idx])
-                loss = terms['loss_objective'] + terms['loss_critic'] + terms['loss_entropy']
+                loss = terms['loss_critic']
+                if update >= cfg.critic_warmup:
+                    loss = loss + terms['loss_objective'] + terms['loss_entropy']
                 optimiser.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(loss_module.parameters(), cfg.max_grad_norm)
@@ -292,6 +332,13 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     bar.close()
     collector.shutdown()
     return export(policy, cfg, out, rows, wall, frames)
+
+
+def stage_reward(stage: Stage, cfg: TrainConfig) -> RewardConfig:
+    """The stage's reward weights, with ``cfg.action_penalty`` as P when set."""
+    if not cfg.action_penalty:
+        return stage.reward
+    return replace(stage.reward, p_action=cfg.action_penalty)
 
 
 def _save_checkpoint(path: Path, loss_module: ClipPPOLoss, optimiser: torch.optim.Optimizer,
@@ -380,7 +427,9 @@ def _handler(args: argparse.Namespace) -> int:
     ends = tuple(int(x) for x in args.stage_ends.split(',')) if args.stage_ends else ()
     rates = tuple(float(x) for x in args.learning_rates.split(',')) if args.learning_rates else ()
     cfg = TrainConfig(frames=args.frames, seed=args.seed, envs=args.envs, init=args.init,
-                      stage_ends=ends, learning_rates=rates)
+                      critic_warmup=args.critic_warmup, heard_noise=args.heard_noise,
+                      action_penalty=args.action_penalty, stage_ends=ends,
+                      learning_rates=rates)
     folder = train(cfg, Path(args.out), resume=args.resume)
     print(f'actors, policy.yaml and curve.png in {folder}')
     return 0
@@ -394,8 +443,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--envs', type=int, default=TrainConfig.envs,
                         help='parallel environments (default 400)')
-    parser.add_argument('--init', choices=('lqr', 'random'), default='lqr',
-                        help='actor initialisation: behaviour cloning of the LQR, or random')
+    parser.add_argument('--init', default='lqr', metavar='lqr|random|DIR',
+                        help='actor initialisation: behaviour cloning of the LQR, random, or '
+                        'the actors of an exported policy folder')
+    parser.add_argument('--critic-warmup', type=int, default=0, metavar='N',
+                        help='first N updates train only the critic (use with --init DIR)')
+    parser.add_argument('--heard-noise', type=float, default=0.0, metavar='SIGMA',
+                        help='white noise on heard positions, sigma ~ U(0, SIGMA) m per episode '
+                        '(velocities a quarter of it); default 0: the truth, as in the paper')
+    parser.add_argument('--action-penalty', type=float, default=0.0, metavar='P',
+                        help="eq. (3)'s P in every stage (default 0: Table V's 100)")
     parser.add_argument('--stage-ends', default='', metavar='F1,F2,F3,F4',
                         help='cumulative frames ending each curriculum stage (default: the '
                         "paper's shares of --frames)")

@@ -8,6 +8,11 @@ steps. A docked chaser is attached to its port (it rotates with the target) and 
 ignored. The episode ends (terminated) when all three have docked, a chaser enters the hard
 target radius ``r_h_target`` or, when ``r_h_episode`` > 0, two come closer than it; it is
 truncated after ``steps`` control steps. The evaluation simulator (:mod:`.eval_sim`) is separate.
+
+With ``heard_sigma`` > 0 (not in the paper) what each agent hears of the others carries white
+Gaussian noise, sigma drawn per episode from U(0, heard_sigma) for positions and a quarter of it
+for velocities (Table X's ratio): a policy that has only heard the truth dodges noise-made
+phantoms (at 0.2 m evaluation noise, into the target).
 """
 
 from __future__ import annotations
@@ -17,11 +22,15 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from .comm import CommConfig
 from .config import N_AGENTS, RewardConfig, TaskConfig
 from .geometry import docking_ok, pair_distances, ports, wrap_angle
 from .initial import sample_initial
 from .observation import STATE_SIZE, broadcast, build_observation, draw_eps
 from .reward import reward_terms, total_reward
+
+#: Velocity noise sigma per position noise sigma (Table X: 0.005 m/s per 0.02 m).
+VELOCITY_NOISE_RATIO = CommConfig().velocity_sigma / CommConfig().position_sigma
 
 
 @dataclass
@@ -38,8 +47,10 @@ class StepResult:
 class TrainingSim:
     """State of ``batch`` environments (float32), reset per environment, stepped together."""
 
-    def __init__(self, batch: int, task: TaskConfig, reward: RewardConfig, seed: int) -> None:
+    def __init__(self, batch: int, task: TaskConfig, reward: RewardConfig, seed: int,
+                 heard_sigma: float = 0.0) -> None:
         self.batch = batch
+        self.heard_sigma = heard_sigma
         self.task = task
         self.reward_cfg = reward
         self._rng = np.random.default_rng(seed)
@@ -51,6 +62,7 @@ class TrainingSim:
         self.spin, self.theta_t = torch.zeros(batch), torch.zeros(batch)
         self.docked = torch.zeros(batch, N_AGENTS, dtype=torch.bool)
         self.step_count = torch.zeros(batch, dtype=torch.long)
+        self.sigma = torch.zeros(batch)
         self.reset(torch.ones(batch, dtype=torch.bool))
 
     def configure(self, task: TaskConfig, reward: RewardConfig) -> None:
@@ -68,14 +80,22 @@ class TrainingSim:
         self.theta_t[mask] = 0.0
         self.docked[mask] = False
         self.step_count[mask] = 0
+        if self.heard_sigma > 0:
+            self.sigma[mask] = self.heard_sigma * torch.rand(n, generator=self._torch_rng)
 
     def observation(self) -> torch.Tensor:
-        """``(B, N, 10)``: every agent hears the others exactly (eps noise only)."""
+        """``(B, N, 10)``: every agent hears the others exactly, or with ``heard_sigma``'s
+        noise (and eps)."""
         port_p, port_v = ports(self.theta_t, self.spin)
         eps = draw_eps((self.batch, N_AGENTS), self._torch_rng, torch.float32)
+        heard_p, heard_v = broadcast(self.position), broadcast(self.velocity)
+        if self.heard_sigma > 0:
+            sigma = self.sigma[:, None, None, None]
+            heard_p = heard_p + sigma * torch.randn(heard_p.shape, generator=self._torch_rng)
+            heard_v = heard_v + VELOCITY_NOISE_RATIO * sigma * torch.randn(
+                heard_v.shape, generator=self._torch_rng)
         return build_observation(self.position, self.velocity, self.theta, self.rate, port_p,
-                                 port_v, self.theta_t, broadcast(self.position),
-                                 broadcast(self.velocity), eps)
+                                 port_v, self.theta_t, heard_p, heard_v, eps)
 
     def state(self) -> torch.Tensor:
         """Critic input ``(B, N, STATE_SIZE)`` (concatenated over agents by the critic)."""

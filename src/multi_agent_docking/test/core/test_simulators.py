@@ -93,3 +93,23 @@ def test_a_chaser_placed_on_its_port_docks_and_stays_attached():
                    draw_episode_noise(np.random.default_rng(0), task.steps), task, PERFECT)
     assert bool(out.success[0]) and out.docked.all()
     assert float(out.dock_time[0]) == pytest.approx(task.dt)
+
+
+def test_training_sim_heard_noise_has_the_drawn_sigma_and_zero_means_the_truth():
+    exact = TrainingSim(2000, TASK, RewardConfig(), seed=4)
+    obs = exact.observation()
+    # nearest neighbour as heard = the truth x eps in [0.95, 1.05]
+    rel = exact.position[:, None] - exact.position[:, :, None]          # [b, i, j] = j - i
+    dist = torch.linalg.vector_norm(rel, dim=-1) + torch.eye(3) * 1e9
+    truth = rel.gather(2, dist.argmin(-1)[..., None, None].expand(-1, -1, 1, 2))[:, :, 0]
+    ratio = obs[..., 6:8] / truth
+    assert float(ratio.min()) >= 0.95 - 1e-6 and float(ratio.max()) <= 1.05 + 1e-6
+    noisy = TrainingSim(2000, TASK, RewardConfig(), seed=4, heard_sigma=0.2)
+    assert float(noisy.sigma.min()) >= 0.0 and float(noisy.sigma.max()) <= 0.2
+    assert abs(float(noisy.sigma.mean()) - 0.1) < 0.01                  # U(0, 0.2)
+    torch.testing.assert_close(noisy.position, exact.position)        # same initial draw
+    error = noisy.observation()[..., 6:8] - truth
+    # (the nearest heard agent may be another one; the spread still grows with the sigma)
+    loud, quiet = noisy.sigma > 0.15, noisy.sigma < 0.05
+    assert float(error[loud].std()) > 0.15
+    assert float(error[quiet].std()) < 0.5 * float(error[loud].std())

@@ -7,7 +7,13 @@ import torch
 from multi_agent_docking.core.config import TaskConfig, stage_at
 from multi_agent_docking.core.policy import PolicyController, load_actor
 from multi_agent_docking.env import DockingEnv
-from multi_agent_docking.training import TrainConfig, build_networks, export_actors, train
+from multi_agent_docking.training import (
+    TrainConfig,
+    build_networks,
+    export_actors,
+    stage_reward,
+    train,
+)
 
 TINY = dict(envs=8, steps_per_update=16, epochs=1, minibatch=64, eval_every=1, eval_episodes=4,
             bc_steps=5)
@@ -69,3 +75,26 @@ def test_curriculum_schedule_options():
         TrainConfig(stage_ends=(3, 2, 1, 0))
     with pytest.raises(ValueError, match='learning_rates'):
         TrainConfig(learning_rates=(1e-4, 0.0, 1e-4, 1e-4))
+
+
+def test_fine_tuning_starts_from_a_policy_folder_and_the_critic_warms_up_first(tmp_path):
+    source = train(TrainConfig(frames=128, **TINY), tmp_path / 'a', progress=False)
+    start = [load_actor(source / f'actor_{i}.pt') for i in range(3)]
+    tuned = dict(TINY, init=str(source), critic_warmup=1, heard_noise=0.2, action_penalty=3e3)
+    warm = train(TrainConfig(frames=128, **tuned), tmp_path / 'b', progress=False)
+    for a, b in zip(start, [load_actor(warm / f'actor_{i}.pt') for i in range(3)], strict=True):
+        assert torch.equal(a[0].weight, b[0].weight)        # update 1: only the critic moved
+    moved = train(TrainConfig(frames=256, **tuned), tmp_path / 'b', resume=True, progress=False)
+    assert any(not torch.equal(a[0].weight, b[0].weight)
+               for a, b in zip(start, [load_actor(moved / f'actor_{i}.pt') for i in range(3)],
+                               strict=True))
+
+
+def test_fine_tuning_options_are_checked_and_applied():
+    with pytest.raises(ValueError, match='init'):
+        TrainConfig(init='no/such/folder')
+    with pytest.raises(ValueError, match='heard_noise'):
+        TrainConfig(heard_noise=-0.1)
+    stage = stage_at(1.0)
+    assert stage_reward(stage, TrainConfig()) == stage.reward
+    assert stage_reward(stage, TrainConfig(action_penalty=3e3)).p_action == 3e3
