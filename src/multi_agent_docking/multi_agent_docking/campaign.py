@@ -3,9 +3,12 @@
 A scenario file's ``fixed`` section (and ``--set``) may hold ``task`` (any
 :class:`~.core.config.TaskConfig` field, e.g. ``task.speed_range``), ``comm`` (any
 :class:`~.core.comm.CommConfig` field; ``comm: perfect`` for none), ``spin_deg`` (one target
-spin for every run, deg/s; default Table IV's range) and ``stop_on_collision`` (false: the
-paper's collision-agnostic LQR fuel reference). ``guidance`` is ``mappo`` (the shipped actors),
-``lqr``, or a folder holding ``actor_0.pt`` .. ``actor_2.pt``.
+spin for every run, deg/s; default Table IV's range), ``stop_on_collision`` (false: the
+paper's collision-agnostic LQR fuel reference), ``heard_filter`` (false: the agents observe
+what they hear unfiltered, as the paper's did; :mod:`.core.heard_filter`) and ``shield``
+(false: the actors' commands go out without the collision shield, as the paper's did;
+:mod:`.core.shield`; the LQR baseline has neither). ``guidance`` is
+``mappo`` (the shipped actors), ``lqr``, or a folder holding ``actor_0.pt`` .. ``actor_2.pt``.
 
 Each run draws its episode (Table IV, then its communication and observation noise) from the
 run's generator 1 alone, so a run is the same alone (``--only``) or in any batch; a batch is
@@ -29,7 +32,8 @@ from .core.comm import PERFECT, CommConfig
 from .core.config import N_AGENTS, TaskConfig
 from .core.eval_sim import Controller
 
-PARAMETER_KEYS = ('task', 'comm', 'spin_deg', 'stop_on_collision')
+FLAGS = ('stop_on_collision', 'heard_filter', 'shield')
+PARAMETER_KEYS = ('task', 'comm', 'spin_deg', *FLAGS)
 GUIDANCES = ('mappo', 'lqr')
 
 
@@ -45,6 +49,8 @@ class RunConfig:
     task: TaskConfig
     comm: CommConfig
     stop_on_collision: bool
+    heard_filter: bool
+    shield: bool
 
 
 def run_config(parameters: Mapping[str, Any]) -> RunConfig:
@@ -58,23 +64,27 @@ def run_config(parameters: Mapping[str, Any]) -> RunConfig:
     task = from_dict(TaskConfig, task_values, 'task')
     comm_values = parameters.get('comm') or {}
     comm = PERFECT if comm_values == 'perfect' else from_dict(CommConfig, comm_values, 'comm')
-    stop = parameters.get('stop_on_collision', True)
-    require(isinstance(stop, bool), 'stop_on_collision', f'expected true or false, got {stop!r}')
-    return RunConfig(task, comm, stop)
+    flags = {name: parameters.get(name, True) for name in FLAGS}
+    for name, value in flags.items():
+        require(isinstance(value, bool), name, f'expected true or false, got {value!r}')
+    return RunConfig(task, comm, **flags)
 
 
 @cache
-def controller(guidance: str, task: TaskConfig) -> Controller:
-    """The campaign's guidance, loaded once per worker process."""
+def controller(guidance: str, task: TaskConfig, shield: bool = True) -> Controller:
+    """The campaign's guidance, loaded once per worker process (the actors under the
+    collision shield unless ``shield`` is false)."""
     from .core.lqr import LqrController
     from .core.policy import PolicyController
+    from .core.shield import Shield
     if guidance == 'lqr':
         return LqrController(task)
     folder = shipped_policy() if guidance == 'mappo' else Path(guidance)
     if guidance != 'mappo' and not folder.is_dir():
         raise ValueError(f'guidance: {guidance!r} is neither {" nor ".join(GUIDANCES)} nor a '
                          'folder of actor_<i>.pt files')
-    return PolicyController.from_files([folder / f'actor_{i}.pt' for i in range(N_AGENTS)])
+    return PolicyController.from_files([folder / f'actor_{i}.pt' for i in range(N_AGENTS)],
+                                       Shield() if shield else None)
 
 
 class DockingSystem:
@@ -113,10 +123,12 @@ class DockingSystem:
             groups.setdefault(run_config(spec.parameters()), []).append(spec)
         for config, specs in groups.items():
             guidance = specs[0].campaign.guidance
-            policy = controller(guidance if guidance != 'classical' else 'mappo', config.task)
+            policy = controller(guidance if guidance != 'classical' else 'mappo', config.task,
+                                config.shield)
             rows = run_episodes(policy, [spec.rng(1) for spec in specs], config.task,
                                 config.comm, batch=self.batch_size,
-                                stop_on_collision=config.stop_on_collision)
+                                stop_on_collision=config.stop_on_collision,
+                                heard_filter=config.heard_filter)
             for spec, row in zip(specs, rows, strict=True):
                 yield _row(spec.index, row)
 
@@ -128,7 +140,7 @@ class DockingSystem:
         guidance = spec.campaign.guidance
         episode = DockingEpisode(spec.seed, (1,), guidance if guidance != 'classical'
                                  else 'mappo', config.task, config.comm,
-                                 config.stop_on_collision)
+                                 config.stop_on_collision, config.heard_filter, config.shield)
         run_dir = Path(spec.run_dir)
         graph = DockingGraph(DockingEpisodeFile(episode), run_dir, domain_id=spec.domain_id,
                              record=run_dir / 'bag' if spec.record else None)

@@ -2,8 +2,11 @@
 
 Chaser ``agent`` observes (:func:`~.core.observation.build_observation`) its own true state
 (``docking/chaser_<i>/odom`` at control steps), the target (``docking/target/odom``) and what it
-heard of the two others (``docking/chaser_<i>/heard/chaser_<j>``), with the episode's eps, and
-publishes ``docking/chaser_<i>/command`` (force N, torque N m) stamped like its inputs. The
+heard of the two others (``docking/chaser_<i>/heard/chaser_<j>``, through its own
+:class:`~.core.heard_filter.HeardFilter` unless the episode turns it off), with the episode's
+eps, and
+publishes ``docking/chaser_<i>/command`` (the actor's under the collision shield unless the
+episode turns it off) (force N, torque N m) stamped like its inputs. The
 actor is loaded once from ``actor_<agent>.pt`` of the episode's guidance folder. Bad inputs are
 rejected and counted; nothing is published for a step until all its inputs are good.
 """
@@ -27,9 +30,11 @@ from .campaign import shipped_policy
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode
 from .core.geometry import ports
+from .core.heard_filter import HeardFilter
 from .core.lqr import LqrController
 from .core.observation import build_observation
 from .core.policy import act, load_actor
+from .core.shield import Shield
 from .ros.messages import (
     TARGET,
     command_msg,
@@ -62,11 +67,13 @@ class DockingGuidanceNode(GraphNode):
         else:
             folder = shipped_policy() if episode.guidance == 'mappo' else Path(episode.guidance)
             actor = load_actor(folder / f'actor_{i}.pt')
-            self._policy = lambda obs: act(actor, obs).double()
+            shield = Shield() if episode.shield else (lambda _obs, action: action)
+            self._policy = lambda obs: shield(obs, act(actor, obs).double())
         self._limits = torch.tensor((task.max_force, task.max_force, task.max_torque),
                                     dtype=torch.float64)
         self._period_ns = round(task.period * NS)
         self._steps = task.steps
+        self._listen = HeardFilter(episode.comm, task) if episode.heard_filter else None
         self._inputs: dict[int, dict[str, tuple]] = {}
         self._rejections = Rejections(self)
         self._command = self.create_publisher(type(command_msg(0, (0, 0, 0))), command_topic(i),
@@ -112,6 +119,8 @@ class DockingGuidanceNode(GraphNode):
             if j != i:
                 p, v, _, _ = inputs[f'heard_{j}']
                 heard_p[0, i, j], heard_v[0, i, j] = torch.from_numpy(p), torch.from_numpy(v)
+        if self._listen is not None:
+            heard_p, heard_v = self._listen(heard_p, heard_v)
         _, _, theta_t, spin = inputs['target']
         theta_t = torch.tensor([theta_t], dtype=f64)
         port_p, port_v = ports(theta_t, torch.tensor([spin], dtype=f64))

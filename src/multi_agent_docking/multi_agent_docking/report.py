@@ -5,8 +5,10 @@ Runs each campaign through the Monte Carlo runner (the same results store and re
 ``summary.md`` with the table of results, ``min_distance.png`` (Fig. 2) and
 ``trajectories.png`` (Fig. 3) into ``OUT`` (default ``results/docking``).
 
-Fuel (Table XII) is measured at omega = 0: the MAPPO actors over their successful episodes,
-the LQR collision-agnostic (collisions recorded, not ending the episode) over its docked ones.
+The MAPPO rows are the deployed agents (actors, heard-state filter and collision shield)
+unless they say "alone". Fuel (Table XII) is measured at omega = 0: the MAPPO agents over their
+successful episodes, the LQR collision-agnostic (collisions recorded, not ending the episode)
+over its docked ones.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -51,11 +54,15 @@ def _yaml(value: object) -> str:
 
 VARIANTS = (
     Variant('main', 'MAPPO, Table X links'),
+    Variant('paper_agents', 'MAPPO alone (no heard-state filter, no shield: as the paper), '
+            'Table X links', values=(('heard_filter', False), ('shield', False))),
     Variant('perfect', 'MAPPO, perfect links', values=(('comm', 'perfect'),)),
     Variant('slow', 'MAPPO, initial velocities in [-0.001, 0.001]',
             values=(('task.speed_range', 0.001),)),
     Variant('noise_0.1', 'MAPPO, position noise 0.1 m', values=(('comm.position_sigma', 0.1),)),
     Variant('noise_0.2', 'MAPPO, position noise 0.2 m', values=(('comm.position_sigma', 0.2),)),
+    Variant('noise_0.2_paper_agents', 'MAPPO alone, position noise 0.2 m',
+            values=(('comm.position_sigma', 0.2), ('heard_filter', False), ('shield', False))),
     Variant('lqr', 'LQR, Table X links', 'lqr'),
     Variant('fuel_mappo', 'MAPPO, omega = 0 (fuel)', values=(('spin_deg', 0.0),)),
     Variant('fuel_lqr', 'LQR, omega = 0, collision-agnostic (fuel)', 'lqr',
@@ -76,11 +83,11 @@ def _fuel(rows: list[dict], agent: int | str) -> float:
     return float(np.mean([float(r[key]) for r in rows])) if rows else math.nan
 
 
-def summarise(results: dict[str, tuple[list[dict], float]], runs: int, seed: int,
-              out: Path) -> str:
+def summarise(results: dict[str, tuple[list[dict], float]], variants: Sequence[Variant],
+              runs: int, seed: int, out: Path) -> str:
     lines = ['| campaign | success | 95 % Wilson | failures | wall (s) | command |',
              '|---|---|---|---|---|---|']
-    for variant in VARIANTS:
+    for variant in variants:
         rows, wall = results[variant.name]
         ok = sum(r['success'] == 'True' for r in rows)
         rate = success_rate(ok, len(rows))
@@ -114,12 +121,13 @@ def summarise(results: dict[str, tuple[list[dict], float]], runs: int, seed: int
     return '\n'.join(lines) + '\n'
 
 
-def trajectories(out: Path, episodes: int = 20, spin_deg: float = 0.057) -> Path:
+def trajectories(out: Path, guidance: str = 'mappo', episodes: int = 20,
+                 spin_deg: float = 0.057) -> Path:
     """Fig. 3: ``episodes`` random initial conditions at a constant spin, Table X links."""
     task = replace(TaskConfig(), spin_deg=spin_deg, spin_range_deg=0.0)
     init, noise = draw_episodes([np.random.default_rng(10**6 + i) for i in range(episodes)],
                                 task)
-    outcome = simulate(controller('mappo', task), init, noise, task, CommConfig(), record=True)
+    outcome = simulate(controller(guidance, task), init, noise, task, CommConfig(), record=True)
     ok = int(outcome.success.sum())
     return plot_trajectories(outcome.trajectory.numpy(), out / 'trajectories.png',
                              f'{episodes} episodes at {spin_deg} deg/s: {ok} docked')
@@ -130,16 +138,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--runs', type=int, default=10_000)
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--out', default='results/docking')
+    parser.add_argument('--policy', default='mappo', metavar='DIR',
+                        help='actors of the MAPPO rows (default: the shipped ones)')
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     out = Path(args.out)
+    variants = [replace(v, guidance=args.policy) if v.guidance == 'mappo' else v
+                for v in VARIANTS]
     results = {}
-    for variant in VARIANTS:
+    for variant in variants:
         print(f'{variant.what}: {variant.command(args.runs, args.seed, out)}', flush=True)
         results[variant.name] = run_variant(variant, args.runs, args.seed,
                                             out / f'docking_{variant.name}')
-    text = summarise(results, args.runs, args.seed, out)
-    trajectories(out)
+    text = summarise(results, variants, args.runs, args.seed, out)
+    trajectories(out, args.policy)
     (out / 'summary.md').write_text(text)
     print(text)
     return 0

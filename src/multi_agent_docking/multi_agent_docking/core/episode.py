@@ -23,8 +23,9 @@ class DockingEpisode:
     """:param seed: the episode's seed; :param spawn_key: with it, the episode's generator is
     ``default_rng(SeedSequence(seed, spawn_key))`` (a campaign run's stream; ``()``: the
     ``default_rng(seed)`` of :func:`.evaluation.evaluate`). :param guidance: ``mappo`` (shipped
-    actors), ``lqr`` or a folder of ``actor_<i>.pt``. :param stop_on_collision: see
-    :mod:`.eval_sim`."""
+    actors), ``lqr`` or a folder of ``actor_<i>.pt``. :param stop_on_collision,
+    heard_filter: see :func:`.eval_sim.simulate`. :param shield: the actors' collision shield
+    (:mod:`.shield`)."""
 
     seed: int = 0
     spawn_key: tuple[int, ...] = ()
@@ -32,6 +33,8 @@ class DockingEpisode:
     task: TaskConfig = field(default_factory=TaskConfig)
     comm: CommConfig = field(default_factory=CommConfig)
     stop_on_collision: bool = True
+    heard_filter: bool = True
+    shield: bool = True
 
     def draws(self) -> tuple[InitialState, EpisodeNoise]:
         rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=self.spawn_key))

@@ -31,6 +31,7 @@ import torch
 from .comm import CommConfig, CommLink, EpisodeNoise
 from .config import TaskConfig
 from .geometry import docking_ok, min_pair_distance, ports
+from .heard_filter import HeardFilter
 from .initial import InitialState
 from .observation import build_observation
 
@@ -157,15 +158,23 @@ class EvalPlant:
 
 
 def simulate(controller: Controller, init: InitialState, noise: EpisodeNoise, task: TaskConfig,
-             comm: CommConfig, stop_on_collision: bool = True, record: bool = False) -> Outcome:
-    """Run ``len(init)`` episodes to their verdicts."""
+             comm: CommConfig, stop_on_collision: bool = True, record: bool = False,
+             heard_filter: bool = True) -> Outcome:
+    """Run ``len(init)`` episodes to their verdicts.
+
+    :param heard_filter: the agents filter what they hear (:mod:`.heard_filter`); False: they
+        observe it as received, as in the paper.
+    """
     link = CommLink(comm, len(init), task.dt)
+    listen = HeardFilter(comm, task) if heard_filter else None
     plant = EvalPlant(init, task, stop_on_collision, on_substep=link.push)
     link.push(plant.position, plant.velocity)
     path = [plant.position.clone()] if record else []
     while not plant.finished:
         k = plant.k
         heard_p, heard_v = link.receive(noise.normal[:, k], noise.uniform[:, k])
+        if listen is not None:
+            heard_p, heard_v = listen(heard_p, heard_v)
         port_p, port_v = plant.ports()
         obs = build_observation(plant.position, plant.velocity, plant.theta, plant.rate,
                                 port_p, port_v, plant.theta_t, heard_p, heard_v,

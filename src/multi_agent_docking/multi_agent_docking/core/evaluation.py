@@ -29,20 +29,22 @@ def draw_episodes(rngs: Sequence[np.random.Generator], task: TaskConfig
 
 
 def run_episodes(controller: Controller, rngs: Sequence[np.random.Generator], task: TaskConfig,
-                 comm: CommConfig, *, batch: int = 1000, stop_on_collision: bool = True
-                 ) -> list[dict]:
-    """One row per generator, in order (see :func:`outcome_rows`), ``batch`` at a time."""
+                 comm: CommConfig, *, batch: int = 1000, stop_on_collision: bool = True,
+                 heard_filter: bool = True) -> list[dict]:
+    """One row per generator, in order (see :func:`outcome_rows`), ``batch`` at a time
+    (``stop_on_collision``, ``heard_filter``: see :func:`.eval_sim.simulate`)."""
     rows: list[dict] = []
     for start in range(0, len(rngs), batch):
         init, noise = draw_episodes(rngs[start:start + batch], task)
         rows += outcome_rows(simulate(controller, init, noise, task, comm,
-                                      stop_on_collision=stop_on_collision))
+                                      stop_on_collision=stop_on_collision,
+                                      heard_filter=heard_filter))
     return rows
 
 
 def evaluate(controller: Controller, seeds: Sequence[int], task: TaskConfig,
              comm: CommConfig, *, spin_deg: float | None = None, batch: int = 1000,
-             stop_on_collision: bool = True) -> list[dict]:
+             stop_on_collision: bool = True, heard_filter: bool = True) -> list[dict]:
     """Rows of the episodes ``np.random.default_rng(seed)``, with their ``seed``.
 
     :param spin_deg: a fixed target spin for every episode (deg/s); None: Table IV's range.
@@ -50,7 +52,8 @@ def evaluate(controller: Controller, seeds: Sequence[int], task: TaskConfig,
     if spin_deg is not None:
         task = replace(task, spin_deg=spin_deg, spin_range_deg=0.0)
     rows = run_episodes(controller, [np.random.default_rng(s) for s in seeds], task, comm,
-                        batch=batch, stop_on_collision=stop_on_collision)
+                        batch=batch, stop_on_collision=stop_on_collision,
+                        heard_filter=heard_filter)
     return [{'seed': int(seed), **row} for seed, row in zip(seeds, rows, strict=True)]
 
 

@@ -17,6 +17,7 @@ from torch import nn
 
 from .config import N_AGENTS
 from .observation import OBS_SIZE
+from .shield import Shield
 
 HIDDEN = 256
 ACTION_SIZE = 3
@@ -68,17 +69,21 @@ def act(actor: nn.Module, obs: torch.Tensor) -> torch.Tensor:
 
 
 class PolicyController:
-    """The three actors as an evaluation controller: ``(E, N, 10)`` -> ``(E, N, 3)``."""
+    """The three actors as an evaluation controller: ``(E, N, 10)`` -> ``(E, N, 3)``, under
+    ``shield`` when given (:mod:`.shield`)."""
 
-    def __init__(self, actors: Sequence[nn.Module]) -> None:
+    def __init__(self, actors: Sequence[nn.Module], shield: Shield | None = None) -> None:
         if len(actors) != N_AGENTS:
             raise ValueError(f'policy: expected {N_AGENTS} actors, got {len(actors)}')
         self.actors = tuple(actors)
+        self.shield = shield
 
     @classmethod
-    def from_files(cls, paths: Sequence[str | Path]) -> PolicyController:
-        return cls([load_actor(p) for p in paths])
+    def from_files(cls, paths: Sequence[str | Path], shield: Shield | None = None
+                   ) -> PolicyController:
+        return cls([load_actor(p) for p in paths], shield)
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
-        return torch.stack([act(actor, obs[..., i, :]) for i, actor in enumerate(self.actors)],
-                           dim=-2).to(obs.dtype)
+        action = torch.stack([act(actor, obs[..., i, :]) for i, actor in enumerate(self.actors)],
+                             dim=-2).to(obs.dtype)
+        return action if self.shield is None else self.shield(obs, action)

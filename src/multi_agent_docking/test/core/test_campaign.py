@@ -31,6 +31,7 @@ def test_perfect_comm_and_overrides_resolve():
     config = run_config({'comm': 'perfect', 'task': {'speed_range': 0.001}, 'spin_deg': 0.0})
     assert config.comm.position_sigma == 0.0 and config.task.speed_range == 0.001
     assert config.task.spin_range_deg == 0.0
+    assert config.heard_filter and not run_config({'heard_filter': False}).heard_filter
 
 
 @pytest.mark.parametrize(('fixed', 'field'), [
@@ -39,6 +40,7 @@ def test_perfect_comm_and_overrides_resolve():
     ({'task': {'bogus': 1}}, 'task.bogus'),
     ({'wind': 3}, 'fixed.wind'),
     ({'stop_on_collision': 'no'}, 'stop_on_collision'),
+    ({'heard_filter': 1}, 'heard_filter'),
 ])
 def test_bad_values_name_the_field(fixed, field):
     with pytest.raises(ValueError, match=field):
