@@ -1,0 +1,298 @@
+"""The transport floor of the lockstep graph: its processes, topics, message types and QoS with
+every core replaced by a pass-through.
+
+What ``benchmarks/graph_episode.py`` measures minus the physics, navigation models, computed
+torque, guidance and judging: the price of rclpy's Python executor and Fast DDS on loopback for
+the episode's traffic. Two shapes, each run ``--repeats`` times for ``--ticks`` ticks:
+
+- ``ring``: one process publishes a JointState stamped k, a second answers with a JointState
+  stamped k, and the first sends k+1 on receiving it: two hops a tick, one message each (the
+  bare ping-pong);
+- ``graph``: the episode's six nodes (the recorder excluded) and topics. ``plant`` publishes the
+  servicer's three states (``/clock`` every 10th tick) and steps when both efforts of the tick
+  are in; ``target`` answers ``/clock`` with the target's odometry and grasp pose; ``nav``
+  republishes each state on ``nav/``; ``ctc`` publishes both efforts once the two navigation
+  states of the tick (and, every 30th tick, guidance's set-point) are in; ``guidance`` reads the
+  stamps of the navigation states and publishes a JointTrajectory every 30th tick; ``monitor``
+  reads the stamps of the true states and publishes ``episode/status`` every 10th tick.
+
+Prints, with the machine, the median ticks per second and the real-time factor at 100 Hz.
+
+    source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/graph_floor.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from datetime import datetime
+
+import numpy as np
+import pinocchio as pin
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from machine import describe
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from space_manipulator_dynamics.ros.conversions import (
+    joint_state_msg,
+    ns_from_stamp,
+    odometry_msg,
+    pose_stamped_msg,
+    segment_msg,
+    stamp_from_ns,
+    wrench_msg,
+)
+from space_manipulator_dynamics.ros.graph_node import GraphNode
+from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.stamp_filter import stamp_ns_from_cdr
+from trajectory_msgs.msg import JointTrajectory
+
+DT_NS = 10_000_000                     # 100 Hz
+CLOCK_TICKS, SETPOINT_TICKS = 10, 30
+NAMES = [f'joint_{i}' for i in range(1, 8)]
+ZEROS = np.zeros(7)
+POSE = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+
+
+class Finished(Exception):
+    """The plant's last tick is in."""
+
+
+class Plant(GraphNode):
+    """Publishes tick k's states; steps when the efforts of tick k are in; ``ticks`` then exit."""
+
+    def __init__(self, ticks: int, ring: bool) -> None:
+        super().__init__('plant_sim')
+        self._ticks, self._ring, self._tick = ticks, ring, 0
+        self._efforts: dict[str, int] = {}
+        self.start = self.end = 0.0
+        self._joints = self.create_publisher(JointState, 'servicer/joint_states', EPISODE_QOS)
+        inputs = [('control/joint_effort', JointState)]
+        if not ring:
+            self._clock_out = self.create_publisher(Clock, '/clock', EPISODE_QOS)
+            self._odom = self.create_publisher(Odometry, 'servicer/base/odom', EPISODE_QOS)
+            self._ee = self.create_publisher(PoseStamped, 'servicer/ee/pose', EPISODE_QOS)
+            inputs.append(('control/base_wrench', WrenchStamped))
+            self.create_subscription(DiagnosticArray, 'episode/status', lambda _m: None,
+                                     EPISODE_QOS)
+        for topic, msg_type in inputs:
+            self.create_subscription(msg_type, topic, self._effort_in(topic), EPISODE_QOS)
+        self._expected = len(inputs)
+        self._timer = self.create_timer(0.05, self._begin)
+
+    def _begin(self) -> None:
+        subscribers = 1 if self._ring else 2          # the echo; or nav and the monitor
+        if self.count_subscribers('servicer/joint_states') < subscribers or (
+                self.count_publishers('control/joint_effort') == 0):
+            return
+        self._timer.cancel()
+        time.sleep(0.5)                               # the rest of discovery
+        self.start = time.perf_counter()
+        self._publish()
+
+    def _effort_in(self, topic: str) -> Callable[[object], None]:
+        def on_effort(msg) -> None:
+            self._efforts[topic] = ns_from_stamp(msg.header.stamp)
+            if len(self._efforts) == self._expected and all(
+                    ns == self._tick * DT_NS for ns in self._efforts.values()):
+                self._efforts.clear()
+                self._tick += 1
+                if self._tick == self._ticks:
+                    self.end = time.perf_counter()
+                    raise Finished
+                self._publish()
+        return on_effort
+
+    def _publish(self) -> None:
+        ns = self._tick * DT_NS
+        if not self._ring and self._tick % CLOCK_TICKS == 0:
+            self._clock_out.publish(Clock(clock=stamp_from_ns(ns)))
+        self._joints.publish(joint_state_msg(ns, NAMES, ZEROS, ZEROS))
+        if not self._ring:
+            self._odom.publish(odometry_msg(ns, 'world', 'base', POSE, np.zeros(6)))
+            self._ee.publish(pose_stamped_msg(ns, 'world', pin.SE3.Identity()))
+
+
+class Echo(GraphNode):
+    """The ring's other end: a JointState back for every one in."""
+
+    def __init__(self) -> None:
+        super().__init__('ctc_controller')
+        out = self.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
+        self.create_subscription(
+            JointState, 'servicer/joint_states',
+            lambda m: out.publish(joint_state_msg(ns_from_stamp(m.header.stamp), NAMES, [], [],
+                                                  ZEROS)), EPISODE_QOS)
+
+
+class Target(GraphNode):
+    def __init__(self) -> None:
+        super().__init__('target_sim')
+        odom = self.create_publisher(Odometry, 'target/odom', EPISODE_QOS)
+        goal = self.create_publisher(PoseStamped, 'target/grasp/pose', EPISODE_QOS)
+
+        def on_clock(msg: Clock) -> None:
+            ns = ns_from_stamp(msg.clock)
+            odom.publish(odometry_msg(ns, 'world', 'target', POSE, np.zeros(6)))
+            goal.publish(pose_stamped_msg(ns, 'world', pin.SE3.Identity()))
+        self.create_subscription(Clock, '/clock', on_clock, EPISODE_QOS)
+
+
+class Nav(GraphNode):
+    """Every state republished on ``nav/`` (a copy, like perfect navigation)."""
+
+    def __init__(self) -> None:
+        super().__init__('nav_noise')
+        for topic, msg_type in (('servicer/joint_states', JointState),
+                                ('servicer/base/odom', Odometry), ('target/odom', Odometry),
+                                ('target/grasp/pose', PoseStamped)):
+            out = self.create_publisher(msg_type, 'nav/' + topic, EPISODE_QOS)
+            self.create_subscription(msg_type, topic, out.publish, EPISODE_QOS)
+
+
+class Ctc(GraphNode):
+    """Both efforts of tick k once its two navigation states (and set-point) are in."""
+
+    def __init__(self) -> None:
+        super().__init__('ctc_controller')
+        self._seen: dict[int, int] = {}
+        self._effort = self.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
+        self._wrench = self.create_publisher(WrenchStamped, 'control/base_wrench', EPISODE_QOS)
+        for topic, msg_type in (('nav/servicer/joint_states', JointState),
+                                ('nav/servicer/base/odom', Odometry)):
+            self.create_subscription(msg_type, topic,
+                                     lambda m: self._input(ns_from_stamp(m.header.stamp)),
+                                     EPISODE_QOS)
+        self.create_subscription(JointTrajectory, 'guidance/setpoint',
+                                 lambda m: self._input(ns_from_stamp(m.header.stamp)),
+                                 EPISODE_QOS)
+
+    def _input(self, ns: int) -> None:
+        self._seen[ns] = self._seen.get(ns, 0) + 1
+        needed = 3 if (ns // DT_NS) % SETPOINT_TICKS == 0 else 2
+        if self._seen[ns] == needed:
+            del self._seen[ns]
+            self._effort.publish(joint_state_msg(ns, NAMES, [], [], ZEROS))
+            self._wrench.publish(wrench_msg(ns, 'base', np.zeros(6)))
+
+
+class Guidance(GraphNode):
+    """Reads the stamps of the navigation states; a set-point every 30th tick."""
+
+    def __init__(self) -> None:
+        super().__init__('guidance')
+        out = self.create_publisher(JointTrajectory, 'guidance/setpoint', EPISODE_QOS)
+
+        def on_joints(data: bytes) -> None:
+            ns = stamp_ns_from_cdr(data)
+            if (ns // DT_NS) % SETPOINT_TICKS == 0:
+                out.publish(segment_msg(ns, NAMES, ZEROS, ZEROS, ZEROS))
+        self.create_subscription(JointState, 'nav/servicer/joint_states', on_joints,
+                                 EPISODE_QOS, raw=True)
+        self.create_subscription(Odometry, 'nav/servicer/base/odom', stamp_ns_from_cdr,
+                                 EPISODE_QOS, raw=True)
+
+
+class Monitor(GraphNode):
+    """Reads the stamps of the true states; a status every 10th tick."""
+
+    def __init__(self) -> None:
+        super().__init__('episode_monitor')
+        out = self.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
+
+        def on_ee(data: bytes) -> None:
+            ns = stamp_ns_from_cdr(data)
+            if (ns // DT_NS) % CLOCK_TICKS == 0:
+                status = DiagnosticStatus(name='episode_monitor', message='running',
+                                          values=[KeyValue(key='t', value=str(ns / 1e9))])
+                out.publish(DiagnosticArray(status=[status]))
+        self.create_subscription(PoseStamped, 'servicer/ee/pose', on_ee, EPISODE_QOS, raw=True)
+        for topic, msg_type in (('servicer/joint_states', JointState),
+                                ('servicer/base/odom', Odometry),
+                                ('target/grasp/pose', PoseStamped)):
+            self.create_subscription(msg_type, topic, stamp_ns_from_cdr, EPISODE_QOS, raw=True)
+
+
+ROLES = {'echo': Echo, 'target': Target, 'nav': Nav, 'ctc': Ctc, 'guidance': Guidance,
+         'monitor': Monitor}
+SHAPES = {'ring': ('echo',), 'graph': ('target', 'nav', 'ctc', 'guidance', 'monitor')}
+
+
+def serve(role: str) -> None:
+    """One helper process: spin until terminated."""
+    rclpy.init()
+    node = ROLES[role]()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+
+
+def run_plant(shape: str, ticks: int) -> float:
+    """Ticks per second, first tick to last."""
+    rclpy.init()
+    plant = Plant(ticks, shape == 'ring')
+    try:
+        rclpy.spin(plant)
+    except Finished:
+        pass
+    finally:
+        rclpy.try_shutdown()
+    return ticks / (plant.end - plant.start)
+
+
+def measure(shape: str, ticks: int) -> float:
+    """One run: every node in its own process on a private domain."""
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(random.randint(150, 230))}
+    helpers = [subprocess.Popen([sys.executable, __file__, '--serve', role], env=env)
+               for role in SHAPES[shape]]
+    try:
+        plant = subprocess.run([sys.executable, __file__, '--plant', shape, '--ticks',
+                                str(ticks)], env=env, capture_output=True, text=True,
+                               timeout=600)
+        if plant.returncode:
+            raise RuntimeError(f'{shape}: the plant failed:\n{plant.stderr}')
+        return float(plant.stdout.split()[-1])
+    finally:
+        for helper in helpers:
+            helper.terminate()
+        for helper in helpers:
+            helper.wait(timeout=10)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--ticks', type=int, default=3000, help='ticks per run')
+    parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--serve', choices=sorted(ROLES), help=argparse.SUPPRESS)
+    parser.add_argument('--plant', choices=sorted(SHAPES), help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.serve:
+        serve(args.serve)
+        return
+    if args.plant:
+        print(run_plant(args.plant, args.ticks))
+        return
+    print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}')
+    for shape in SHAPES:
+        rates = [measure(shape, args.ticks) for _ in range(args.repeats)]
+        median = statistics.median(rates)
+        print(f'{shape}: {args.ticks} ticks, median {median:.0f} ticks/s = '
+              f'{median * DT_NS / 1e9:.1f}x real time at 100 Hz '
+              f'(runs: {", ".join(f"{r:.0f}" for r in rates)})')
+
+
+if __name__ == '__main__':
+    main()
