@@ -5,7 +5,8 @@ machine: lockstep, median over ``--repeats`` episodes of simulated / wall second
 excluded: timed from the plant's first tick to the verdict), without and with the recorder (its
 overhead on the episode's wall time; messages dropped: true-state ticks missing from the bag);
 realtime at 100 Hz, the plant's state-to-effort latency p50 / p99 (tick published -> effort for
-it received) and deadline misses.
+it received) and deadline misses. ``--rt-priority N`` runs the nodes under SCHED_FIFO (the
+control loop at N, the others at N - 10; :mod:`monte_carlo.graph`).
 
     source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/graph_episode.py
 """
@@ -30,12 +31,14 @@ from monte_carlo.graph import EpisodeGraph
 STAMP = re.compile(r'\[(\d+\.\d+)\] \[plant_sim\]: (lockstep|realtime) start')
 
 
-def lockstep(duration: float, run_dir: Path, record: bool = False) -> tuple[float, int]:
+def lockstep(duration: float, run_dir: Path, record: bool = False,
+             rt_priority: int = 0) -> tuple[float, int]:
     """Simulated seconds per wall second, from the first tick to the verdict; and (recording)
     how many ticks of ``servicer/joint_states`` the bag lacks."""
     setup = episode_setup(replace(sample_scenario(np.random.default_rng(0)), duration=duration))
     bag = run_dir / 'bag' if record else None
-    outcome = EpisodeGraph(setup, run_dir, record=bag).run(timeout=duration * 20 + 120)
+    outcome = EpisodeGraph(setup, run_dir, record=bag, rt_priority=rt_priority).run(
+        timeout=duration * 20 + 120)
     if outcome.result is None:
         raise RuntimeError(f'no verdict: {outcome.cause}')
     started = float(STAMP.search(outcome.logs['plant_sim']).group(1))
@@ -47,10 +50,10 @@ def lockstep(duration: float, run_dir: Path, record: bool = False) -> tuple[floa
     return duration / (finished - started), dropped
 
 
-def realtime(duration: float, run_dir: Path) -> dict:
+def realtime(duration: float, run_dir: Path, rt_priority: int = 0) -> dict:
     setup = episode_setup(replace(sample_scenario(np.random.default_rng(0)), duration=duration))
     stats = run_dir / 'plant_stats.json'
-    graph = EpisodeGraph(setup, run_dir, mode='realtime',
+    graph = EpisodeGraph(setup, run_dir, mode='realtime', rt_priority=rt_priority,
                          node_params={'plant_sim': (f'stats_file:={stats}',)})
     outcome = graph.run(timeout=duration * 3 + 60)
     if outcome.result is None:
@@ -62,25 +65,30 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=float, default=60.0, help='sim seconds per episode')
     parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--rt-priority', type=int, default=0, metavar='N',
+                        help='SCHED_FIFO priority of the control loop (default 0: off)')
     args = parser.parse_args()
-    print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}')
+    rt = args.rt_priority
+    print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}; '
+          + (f'SCHED_FIFO {rt} / {rt - 10}' if rt else 'default scheduling'))
     with tempfile.TemporaryDirectory() as tmp:
-        factors = [lockstep(args.duration, Path(tmp) / f'lockstep{i}')[0]
+        factors = [lockstep(args.duration, Path(tmp) / f'lockstep{i}', rt_priority=rt)[0]
                    for i in range(args.repeats)]
         median = statistics.median(factors)
         print(f'lockstep: {args.duration:.0f} s episodes, median {median:.1f}x real time '
               f'(runs: {", ".join(f"{f:.1f}" for f in factors)})')
-        recorded = [lockstep(args.duration, Path(tmp) / f'recorded{i}', record=True)
-                    for i in range(args.repeats)]
+        recorded = [lockstep(args.duration, Path(tmp) / f'recorded{i}', record=True,
+                             rt_priority=rt) for i in range(args.repeats)]
         with_bag = statistics.median(factor for factor, _ in recorded)
         print(f'recorder: lockstep median {with_bag:.1f}x real time while recording, overhead '
               f'{(median / with_bag - 1) * 100:.0f} % of the episode wall time; ticks missing '
               f'from the bags: {", ".join(str(dropped) for _, dropped in recorded)}')
-        stats = realtime(args.duration, Path(tmp) / 'realtime')
+        stats = realtime(args.duration, Path(tmp) / 'realtime', rt)
     latencies = np.array(stats['latencies_s']) * 1e3
     print(f'realtime: {args.duration:.0f} s at 100 Hz, {stats["ticks"]} ticks, state->effort '
           f'latency p50 {np.percentile(latencies, 50):.2f} ms, p99 '
-          f'{np.percentile(latencies, 99):.2f} ms, deadline misses {stats["deadline_misses"]}, '
+          f'{np.percentile(latencies, 99):.2f} ms, deadline misses {stats["deadline_misses"]} '
+          f'(ticks {stats["missed_ticks"][:10]}), '
           f'safe hold: {stats["safe_hold"]}')
 
 

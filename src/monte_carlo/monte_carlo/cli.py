@@ -142,6 +142,9 @@ def build_parser() -> argparse.ArgumentParser:
     launch.add_argument('--mode', choices=('lockstep', 'realtime'), default='lockstep',
                         help='lockstep: the plant steps when the efforts of the tick arrive; '
                         'realtime: on the wall clock, with a deadline on the controller')
+    launch.add_argument('--rt-priority', type=int, default=0, metavar='N',
+                        help='run the nodes under SCHED_FIFO: the control loop at N (11-99), '
+                        'the others at N - 10 (needs root or CAP_SYS_NICE; default 0: off)')
     launch.add_argument('--timeout', type=float, default=3600.0,
                         help='wall seconds before the episode is abandoned')
     launch.add_argument('--write-only', action='store_true',

@@ -4,6 +4,13 @@ Every node is its own process, started from the built workspace like ``ros2 run`
 own process group, on one ``ROS_DOMAIN_ID``; all read their section of one episode file. The
 launcher waits for the monitor's verdict, a node dying, a timeout or Ctrl-C, then stops every
 process (SIGINT, then SIGKILL after a grace period): nothing is left behind.
+
+With ``rt_priority`` the nodes run under the real-time policy SCHED_FIFO (``chrt``), as a
+flight-software or ros2_control deployment runs its control loop: the nodes on the tick's
+critical path (``control_loop``) at that priority, the others ten below. A node then runs until
+it blocks instead of being time-sliced against the listeners off the loop, so on two cores the
+tick's chain of wake-ups no longer waits behind them (``benchmarks/graph_episode.py``). It needs
+the right to (root, CAP_SYS_NICE or an rtprio limit); without it the graph refuses to start.
 """
 
 from __future__ import annotations
@@ -17,6 +24,7 @@ import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import yaml
 from drl_guidance.core.episode_setup import EpisodeSetup
@@ -52,12 +60,28 @@ def write_episode_file(setup: EpisodeSetup, run_dir: Path) -> Path:
 
 
 def launch_options(args: argparse.Namespace) -> dict:
-    """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id`` and ``--record``
-    (a fresh domain when none is given)."""
-    options = {'record': Path(args.record).resolve() if args.record else None}
+    """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id``, ``--record``
+    and ``--rt-priority`` (a fresh domain when none is given)."""
+    options = {'record': Path(args.record).resolve() if args.record else None,
+               'rt_priority': args.rt_priority}
     if args.domain_id is not None:
         options['domain_id'] = args.domain_id
     return options
+
+
+def check_rt_priority(priority: int) -> None:
+    """ValueError naming ``rt_priority`` unless SCHED_FIFO at ``priority`` is allowed here."""
+    if not 11 <= priority <= 99:
+        raise ValueError(f'rt_priority: must be in 11..99 (the nodes off the control loop run '
+                         f'10 below), got {priority}')
+    try:
+        probe = subprocess.run(['chrt', '-f', str(priority), 'true'], capture_output=True,
+                               text=True, check=False)
+    except FileNotFoundError:
+        raise ValueError('rt_priority: chrt (util-linux) is not installed') from None
+    if probe.returncode:
+        raise ValueError(f'rt_priority: SCHED_FIFO is not allowed here (needs root, '
+                         f'CAP_SYS_NICE or an rtprio limit): {probe.stderr.strip()}')
 
 
 def fresh_domain_id() -> int:
@@ -88,7 +112,15 @@ class EpisodeGraph:
     record: Path | None = None
     extra_nodes: tuple[tuple[str, str, tuple[str, ...]], ...] = ()
     node_params: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    rt_priority: int = 0
     _processes: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
+
+    #: The nodes (process labels) on the tick's critical path.
+    control_loop: ClassVar[tuple[str, ...]] = ('plant_sim', 'nav_noise', 'ctc_controller')
+
+    def __post_init__(self) -> None:
+        if self.rt_priority:
+            check_rt_priority(self.rt_priority)
 
     def run(self, timeout: float) -> GraphResult:
         """Run to the verdict (or ``timeout`` wall seconds); always stops every process."""
@@ -135,9 +167,13 @@ class EpisodeGraph:
         ros_args = ['--ros-args', *args]
         if self.namespace:
             ros_args += ['-r', f'__ns:={self.namespace}']
+        command = [str(executable(package, name)), *ros_args]
+        if self.rt_priority:
+            priority = self.rt_priority - 10 * (label not in self.control_loop)
+            command = ['chrt', '-f', str(priority), *command]
         log = (self.run_dir / f'{label}.log').open('w')
         self._processes[label] = subprocess.Popen(
-            [str(executable(package, name)), *ros_args], env=env, stdout=log,
+            command, env=env, stdout=log,
             stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
         log.close()
 

@@ -14,6 +14,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 from monte_carlo.graph import EpisodeGraph, GraphResult, launch_options, write_episode_file
 
@@ -27,6 +28,10 @@ PACKAGE = 'multi_agent_docking'
 class DockingGraph(EpisodeGraph):
     """``setup`` is a :class:`~.core.episode.DockingEpisodeFile`; ``node_params`` may hold
     extra ``docking_plant`` parameters (``name:=value``)."""
+
+    #: Every node but the recorder is on a control step's critical path.
+    control_loop: ClassVar[tuple[str, ...]] = (
+        'docking_plant', 'comm_link', *(f'docking_guidance_{i}' for i in range(N_AGENTS)))
 
     def run(self, timeout: float) -> GraphResult:
         """Run to the plant's verdict (or ``timeout`` wall seconds); always stops every node."""

@@ -101,7 +101,7 @@ class PlantSimNode(GraphNode):
         self._published_at: dict[int, float] = {}
         self._tick_time = 0.0                       # wall time the current tick went out
         self._latencies: list[float] = []
-        self._misses = 0
+        self._missed: list[int] = []               # realtime: ticks whose effort was late
         self._rejections = Rejections(self)
         self._clock_out = self.create_publisher(Clock, '/clock', EPISODE_QOS)
         self._joint_states = self.create_publisher(JointState, 'servicer/joint_states',
@@ -221,7 +221,7 @@ class PlantSimNode(GraphNode):
                 self._enter_safe_hold(f'no effort for more than {self._watchdog.deadline_ticks}'
                                       ' ticks')
             if self._joint_tick != self._tick and not self._hold:
-                self._misses += 1
+                self._missed.append(self._tick)
             if self._hold or self._joint is None or self._wrench is None:
                 self._step(np.zeros(len(self._names)), np.zeros(6))
             else:
@@ -279,7 +279,8 @@ class PlantSimNode(GraphNode):
         if self._stats_file:
             Path(self._stats_file).write_text(json.dumps({
                 'ticks': self._tick, 'latencies_s': self._latencies,
-                'deadline_misses': self._misses, 'safe_hold': self._hold}))
+                'deadline_misses': len(self._missed), 'missed_ticks': self._missed,
+                'safe_hold': self._hold}))
         super().destroy_node()
 
 
