@@ -3,7 +3,9 @@
 Lockstep: the efforts of tick k are computed once the navigation states stamped k have arrived
 (and, on a guidance tick, the set-point segment starting at k), and published stamped k.
 Realtime: the newest complete navigation state is served at once with the newest segment that
-has started; late or missing inputs are skipped, never waited for.
+has started; late or missing inputs are skipped, never waited for. A segment that arrives after
+its start is late but still the newest: it serves from the next tick on (guidance's first one,
+stamped 0, always comes after tick 0 has been answered).
 """
 
 from __future__ import annotations
@@ -43,14 +45,16 @@ PARAMS = (
 class CtcControllerNode(GraphNode):
     """Computed-torque controller: navigation states + set-point -> efforts."""
 
-    def __init__(self) -> None:
-        super().__init__('ctc_controller')
+    def __init__(self, **kwargs) -> None:
+        """:param kwargs: passed to :class:`rclpy.node.Node` (tests: parameter overrides)."""
+        super().__init__('ctc_controller', **kwargs)
         params = declare(self, PARAMS)
         setup = load_section(params['episode_file'], 'controller', ControllerSetup)
         self._controller = ComputedTorqueController(setup.config)
         self._names = self._controller.servicer.joint_names
         self._base_reference = setup.base_reference()
         self._segment = setup.initial_segment()
+        self._segment_ns = -1                     # start of guidance's segment in use; -1: none
         self._tick_ns = round(1e9 / setup.rate_hz)
         self._setpoint_ns = round(setup.setpoint_period * 1e9)
         self._realtime = params['mode'] == 'realtime'
@@ -91,10 +95,20 @@ class CtcControllerNode(GraphNode):
             return
         self._run()
 
+    def _newest_segment(self, t0_ns: int) -> None:
+        """Realtime: a segment is taken while no newer one is in use or waiting."""
+        latest = max(self._segments, default=self._segment_ns)
+        if t0_ns <= latest:
+            raise MessageRejected('stamp', f'guidance/setpoint: stamp {t0_ns} ns is not newer '
+                                  f'than the segment of {latest} ns')
+
     def _on_setpoint(self, msg: JointTrajectory) -> None:
         try:
             t0_ns, q, qd, qdd = segment_arrays(msg, self._names, 'guidance/setpoint')
-            self._fresh(t0_ns, 'guidance/setpoint')
+            if self._realtime:
+                self._newest_segment(t0_ns)
+            else:
+                self._fresh(t0_ns, 'guidance/setpoint')
             self._segments[t0_ns] = JointSegment(seconds_from_ns(t0_ns), q, qd, qdd)
         except MessageRejected as error:
             self._rejections.reject('guidance/setpoint', error)
@@ -115,7 +129,8 @@ class CtcControllerNode(GraphNode):
                     del self._odom[old]
                 started = [t0 for t0 in self._segments if t0 <= ns]
                 if started:
-                    self._segment = self._segments[max(started)]
+                    self._segment_ns = max(started)
+                    self._segment = self._segments[self._segment_ns]
                     for t0 in started:
                         del self._segments[t0]
             else:
@@ -125,7 +140,7 @@ class CtcControllerNode(GraphNode):
                         needs_segment and ns not in self._segments):
                     return
                 if needs_segment:
-                    self._segment = self._segments.pop(ns)
+                    self._segment, self._segment_ns = self._segments.pop(ns), ns
             (q_arm, v_arm), (xyzquat, twist) = self._joints.pop(ns), self._odom.pop(ns)
             t = seconds_from_ns(ns)
             efforts = self._controller.compute(
