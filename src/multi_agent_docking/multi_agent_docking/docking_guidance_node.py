@@ -3,12 +3,11 @@
 Chaser ``agent`` observes (:func:`~.core.observation.build_observation`) its own true state
 (``docking/chaser_<i>/odom`` at control steps), the target (``docking/target/odom``) and what it
 heard of the two others (``docking/chaser_<i>/heard/chaser_<j>``, through its own
-:class:`~.core.heard_filter.HeardFilter` unless the episode turns it off), with the episode's
-eps, and
-publishes ``docking/chaser_<i>/command`` (the actor's under the collision shield unless the
-episode turns it off) (force N, torque N m) stamped like its inputs. The
-actor is loaded once from ``actor_<agent>.pt`` of the episode's guidance folder. Bad inputs are
-rejected and counted; nothing is published for a step until all its inputs are good.
+:class:`~.core.heard_filter.HeardFilter`), with the episode's eps, and publishes
+``docking/chaser_<i>/command`` (force N, torque N m; the actor's under the
+:class:`~.core.shield.Shield`) stamped like its inputs; the episode can turn filter and shield
+off. The actor is loaded once from ``actor_<agent>.pt`` of the episode's guidance folder. Bad
+inputs are rejected and counted; nothing is published for a step until all its inputs are good.
 """
 
 from __future__ import annotations
