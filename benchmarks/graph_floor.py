@@ -17,6 +17,8 @@ the episode's traffic. Two shapes, each run ``--repeats`` times for ``--ticks`` 
   reads the stamps of the true states and publishes ``episode/status`` every 10th tick.
 
 Prints, with the machine, the median ticks per second and the real-time factor at 100 Hz.
+``--rt-priority N`` runs the processes under SCHED_FIFO as ``spacegnc launch --rt-priority``
+does (plant, nav and ctc, or both ring ends, at N; the others at N - 10).
 
     source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/graph_floor.py
 """
@@ -253,15 +255,24 @@ def run_plant(shape: str, ticks: int) -> float:
     return ticks / (plant.end - plant.start)
 
 
-def measure(shape: str, ticks: int) -> float:
+LOOP = ('echo', 'nav', 'ctc')          # with the plant: the roles on the tick's critical path
+
+
+def measure(shape: str, ticks: int, rt_priority: int = 0) -> float:
     """One run: every node in its own process on a private domain."""
     env = {**os.environ, 'ROS_DOMAIN_ID': str(random.randint(150, 230))}
-    helpers = [subprocess.Popen([sys.executable, __file__, '--serve', role], env=env)
+
+    def command(*args: str, loop: bool = True) -> list[str]:
+        line = [sys.executable, __file__, *args]
+        if rt_priority:
+            line = ['chrt', '-f', str(rt_priority - 10 * (not loop)), *line]
+        return line
+
+    helpers = [subprocess.Popen(command('--serve', role, loop=role in LOOP), env=env)
                for role in SHAPES[shape]]
     try:
-        plant = subprocess.run([sys.executable, __file__, '--plant', shape, '--ticks',
-                                str(ticks)], env=env, capture_output=True, text=True,
-                               timeout=600)
+        plant = subprocess.run(command('--plant', shape, '--ticks', str(ticks)), env=env,
+                               capture_output=True, text=True, timeout=600)
         if plant.returncode:
             raise RuntimeError(f'{shape}: the plant failed:\n{plant.stderr}')
         return float(plant.stdout.split()[-1])
@@ -276,6 +287,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--ticks', type=int, default=3000, help='ticks per run')
     parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--rt-priority', type=int, default=0, metavar='N',
+                        help='SCHED_FIFO priority of the loop (default 0: off)')
     parser.add_argument('--serve', choices=sorted(ROLES), help=argparse.SUPPRESS)
     parser.add_argument('--plant', choices=sorted(SHAPES), help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -285,9 +298,11 @@ def main() -> None:
     if args.plant:
         print(run_plant(args.plant, args.ticks))
         return
-    print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}')
+    rt = args.rt_priority
+    print(f'machine: {describe()}; {datetime.now():%Y-%m-%d %H:%M}; '
+          + (f'SCHED_FIFO {rt} / {rt - 10}' if rt else 'default scheduling'))
     for shape in SHAPES:
-        rates = [measure(shape, args.ticks) for _ in range(args.repeats)]
+        rates = [measure(shape, args.ticks, rt) for _ in range(args.repeats)]
         median = statistics.median(rates)
         print(f'{shape}: {args.ticks} ticks, median {median:.0f} ticks/s = '
               f'{median * DT_NS / 1e9:.1f}x real time at 100 Hz '
