@@ -54,7 +54,7 @@ class CtcControllerNode(GraphNode):
         self._names = self._controller.servicer.joint_names
         self._base_reference = setup.base_reference()
         self._segment = setup.initial_segment()
-        self._segment_ns = -1                     # start of guidance's segment in use; -1: none
+        self._segment_ns = -1     # realtime: start of guidance's segment in use; -1: none yet
         self._tick_ns = round(1e9 / setup.rate_hz)
         self._setpoint_ns = round(setup.setpoint_period * 1e9)
         self._realtime = params['mode'] == 'realtime'
@@ -140,7 +140,7 @@ class CtcControllerNode(GraphNode):
                         needs_segment and ns not in self._segments):
                     return
                 if needs_segment:
-                    self._segment, self._segment_ns = self._segments.pop(ns), ns
+                    self._segment = self._segments.pop(ns)
             (q_arm, v_arm), (xyzquat, twist) = self._joints.pop(ns), self._odom.pop(ns)
             t = seconds_from_ns(ns)
             efforts = self._controller.compute(

@@ -108,7 +108,7 @@ class DockingSystem:
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
         controller(campaign.guidance if campaign.guidance != 'classical' else 'mappo',
-                   config.task)
+                   config.task, config.shield)
 
     def run_batch(self, runs: Sequence) -> Iterable[dict]:
         import torch

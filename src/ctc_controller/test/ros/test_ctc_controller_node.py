@@ -2,6 +2,7 @@
 (guidance's first one always does), and only an older or repeated one is rejected."""
 
 import os
+from functools import partial
 
 import numpy as np
 import pytest
@@ -24,6 +25,7 @@ from space_manipulator_dynamics.ros.conversions import (
     segment_msg,
 )
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.spinning import spin_until
 from trajectory_msgs.msg import JointTrajectory
 
 DT_NS = 10_000_000
@@ -54,15 +56,10 @@ def graph(tmp_path):
     executor.add_node(ctc)
     executor.add_node(node)
 
-    def spin_until(condition, timeout=10.0):
-        deadline = node.get_clock().now().nanoseconds + timeout * 1e9
-        while not condition() and node.get_clock().now().nanoseconds < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        return condition()
-
-    assert spin_until(lambda: ctc.count_publishers('nav/servicer/base/odom') > 0
+    spin = partial(spin_until, executor)
+    assert spin(lambda: ctc.count_publishers('nav/servicer/base/odom') > 0
                       and node.count_subscribers('guidance/setpoint') > 0)
-    yield ctc, pubs, received, spin_until
+    yield ctc, pubs, received, spin
     executor.shutdown()
     ctc.destroy_node()
     node.destroy_node()

@@ -16,6 +16,7 @@ from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from space_manipulator_dynamics.ros.spinning import spin_until
 from std_msgs.msg import String
 
 LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
@@ -36,13 +37,10 @@ def graph(monkeypatch):
         executor.add_node(node)
         return node
 
-    def spin_until(condition, timeout=15.0):
-        deadline = time.monotonic() + timeout
-        while not condition() and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.02)
-        return condition()
+    def spin(condition, timeout=15.0):
+        return spin_until(executor, condition, timeout, step=0.02)
 
-    yield add, spin_until
+    yield add, spin
     executor.shutdown()
     for node in nodes:
         node.destroy_node()

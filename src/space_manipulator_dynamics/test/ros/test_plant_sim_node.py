@@ -1,6 +1,7 @@
 """plant_sim in process: lockstep stepping, and bad efforts rejected, counted, never integrated."""
 
 import os
+from functools import partial
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from space_manipulator_dynamics.ros.conversions import (
     wrench_msg,
 )
 from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from space_manipulator_dynamics.ros.spinning import spin_until
 
 NAMES = tuple(f'joint{i}' for i in range(1, 8))
 DT_NS = 10_000_000
@@ -52,13 +54,7 @@ def graph(tmp_path, params):
     executor.add_node(plant)
     executor.add_node(node)
 
-    def spin_until(condition, timeout=10.0):
-        deadline = node.get_clock().now().nanoseconds + timeout * 1e9
-        while not condition() and node.get_clock().now().nanoseconds < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        return condition()
-
-    yield plant, effort, wrench, received, spin_until
+    yield plant, effort, wrench, received, partial(spin_until, executor)
     executor.shutdown()
     plant.destroy_node()
     node.destroy_node()
