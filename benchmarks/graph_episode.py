@@ -6,7 +6,7 @@ excluded: timed from the plant's first tick to the verdict), without and with th
 overhead on the episode's wall time; messages dropped: true-state ticks missing from the bag);
 realtime at 100 Hz, the plant's state-to-effort latency p50 / p99 (tick published -> effort for
 it received) and deadline misses. ``--rt-priority N`` runs the nodes under SCHED_FIFO (the
-control loop at N, the others at N - 10; :mod:`monte_carlo.graph`).
+control loop at N, the others at N - 10; :mod:`episode_loop.graph`).
 
     source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/graph_episode.py
 """
@@ -23,10 +23,10 @@ from datetime import datetime
 from pathlib import Path
 
 import numpy as np
-from drl_guidance.core.motion_sync import episode_setup, sample_scenario
+from episode_bags import info
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from machine import describe
-from monte_carlo.bags import info
-from monte_carlo.graph import EpisodeGraph
 
 STAMP = re.compile(r'\[(\d+\.\d+)\] \[plant_sim\]: (lockstep|realtime) start')
 

@@ -45,7 +45,7 @@ from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     joint_state_msg,
     ns_from_stamp,
     odometry_msg,
@@ -54,9 +54,9 @@ from space_manipulator_dynamics.ros.conversions import (
     stamp_from_ns,
     wrench_msg,
 )
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.stamp_filter import stamp_ns_from_cdr
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.stamp_filter import stamp_ns_from_cdr
 from trajectory_msgs.msg import JointTrajectory
 
 DT_NS = 10_000_000                     # 100 Hz

@@ -20,9 +20,9 @@ import time
 from pathlib import Path
 
 import rclpy
+from episode_bags import info
+from episode_loop.graph import executable
 from machine import describe
-from monte_carlo.bags import info
-from monte_carlo.graph import executable
 from nav_msgs.msg import Odometry
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -34,7 +34,7 @@ TOPICS = ((JointState, 'servicer/joint_states'), (Odometry, 'servicer/base/odom'
 
 
 def start_recorder(bag: Path, env: dict[str, str]) -> subprocess.Popen:
-    return subprocess.Popen([str(executable('monte_carlo', 'recorder')), '--ros-args',
+    return subprocess.Popen([str(executable('episode_bags', 'recorder')), '--ros-args',
                              '-p', f'output:={bag}'], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
 

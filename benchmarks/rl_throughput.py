@@ -20,12 +20,13 @@ from dataclasses import replace
 
 import numpy as np
 import torch
-from drl_guidance.core.episode_setup import select_guidance
-from drl_guidance.core.motion_sync import MotionSyncSim, sample_scenario
 from drl_guidance.core.policy import SHIPPED_POLICY, load_policy
+from drl_guidance.core.selection import build_guidance, select_guidance
 from drl_guidance.env import MotionSyncEnv
 from drl_guidance.training.command import load_config
 from drl_guidance.training.run import make_venv, new_model
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from machine import describe
 
 
@@ -69,8 +70,8 @@ def ppo_steps_per_second(n_envs: int, steps: int) -> float:
 
 
 def guidance_latency_us(guidance_name: str, calls: int) -> float:
-    sim = MotionSyncSim(sample_scenario(np.random.default_rng(3)))
-    guidance = select_guidance(sim.setup.guidance, guidance_name).build()
+    sim = EpisodeSim(episode_setup(sample_scenario(np.random.default_rng(3))))
+    guidance = build_guidance(select_guidance(sim.setup.guidance, guidance_name))
     nav = sim.nav_state()
     times = []
     for _ in range(calls):

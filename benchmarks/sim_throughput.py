@@ -19,9 +19,14 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 from drl_guidance.core.classical import DlsGuidance
-from drl_guidance.core.motion_sync import Q_M0_DEG, MotionSyncScenario, sample_scenario
+from episode_loop.core.run import run_episode
+from episode_loop.tasks.motion_sync import (
+    Q_M0_DEG,
+    MotionSyncScenario,
+    episode_setup,
+    sample_scenario,
+)
 from machine import describe
-from monte_carlo.core.episode import run_episode
 
 TIMED = ('aba', 'rnea', 'crba', 'computeCoriolisMatrix', 'computeFrameJacobian',
          'computeMinverse', 'forwardKinematics', 'updateFramePlacement', 'integrate')
@@ -30,7 +35,7 @@ TIMED = ('aba', 'rnea', 'crba', 'computeCoriolisMatrix', 'computeFrameJacobian',
 def episode(scenario: MotionSyncScenario) -> float:
     guidance = DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG))
     start = time.perf_counter()
-    run_episode(scenario, guidance)
+    run_episode(episode_setup(scenario), guidance)
     return time.perf_counter() - start
 
 

@@ -31,7 +31,7 @@ services:
       - episode:/episode
   episode_monitor:
     <<: *node
-    command: ["run", "monte_carlo", "episode_monitor", "--ros-args",
+    command: ["run", "episode_loop", "episode_monitor", "--ros-args",
               "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true",
               "-p", "result_file:=/episode/result.json"]
   ctc_controller:

@@ -5,10 +5,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from drl_guidance.core.classical import DlsGuidance
-from drl_guidance.core.motion_sync import Q_M0_DEG, MotionSyncScenario
-from drl_guidance.core.task import Thresholds
-from monte_carlo.core.episode import EpisodeResult, run_episode
-from monte_carlo.graph import GraphResult
+from episode_loop.core.pose_errors import Thresholds
+from episode_loop.core.run import EpisodeResult, run_episode
+from episode_loop.graph import GraphResult
+from episode_loop.tasks.motion_sync import Q_M0_DEG, MotionSyncScenario, episode_setup
 
 #: Close to the goal and a short hold, so that a short episode has a success to agree on.
 NEAR_GOAL = MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.02, -0.01, 0.01),
@@ -23,7 +23,7 @@ def near_goal(**changes: object) -> MotionSyncScenario:
 
 def in_process(scenario: MotionSyncScenario) -> EpisodeResult:
     """The reference: the same episode run in process with the classical baseline."""
-    return run_episode(scenario, DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    return run_episode(episode_setup(scenario), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
 
 
 def assert_same_episode(outcome: GraphResult, reference: EpisodeResult, samples: int) -> None:

@@ -23,11 +23,11 @@ from pathlib import Path
 
 import pytest
 import yaml
+from episode_bags import BagWriter, info, read_messages, repair
+from episode_loop.graph import executable
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
-from monte_carlo.bags import BagWriter, info, read_messages, repair
-from monte_carlo.graph import executable
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
@@ -141,7 +141,7 @@ class Processes:
         return self.start(name, [sys.executable, '-c', script, *map(str, args)])
 
     def node(self, name: str, *ros_args: str) -> subprocess.Popen:
-        return self.start(name, [str(executable('monte_carlo', name)), '--ros-args',
+        return self.start(name, [str(executable('episode_bags', name)), '--ros-args',
                                  *ros_args])
 
     def log(self, name: str) -> str:

@@ -13,13 +13,13 @@ from pathlib import Path
 
 import pytest
 import yaml
-from drl_guidance.core.motion_sync import MotionSyncScenario
+from episode_loop.tasks.motion_sync import MotionSyncScenario
 from monte_carlo.campaign import Options, load_campaign, run_campaign
 from monte_carlo.cli import main
 from monte_carlo.core.results import read_rows, unescape
 from monte_carlo.core.scenario_file import run_spec
 from monte_carlo.motion_sync_system import scenario_of
-from space_manipulator_dynamics.core.dataclass_io import from_dict
+from spacegnc_util.core.dataclass_io import from_dict
 
 #: What differs between two runs of the same spec: the wall time.
 VOLATILE = ('wall_s',)

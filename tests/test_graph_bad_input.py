@@ -34,19 +34,19 @@ import numpy as np
 import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from drl_guidance.core.motion_sync import MotionSyncScenario, episode_setup
-from drl_guidance.core.task import Thresholds
+from episode_loop.core.pose_errors import Thresholds
+from episode_loop.graph import EpisodeGraph, fresh_domain_id
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
 from episodes import assert_same_episode, in_process, near_goal
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from monte_carlo.graph import EpisodeGraph, fresh_domain_id
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.model import ServicerModel
-from space_manipulator_dynamics.ros.conversions import NS, ns_from_stamp, stamp_from_ns
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.conversions import NS, ns_from_stamp, stamp_from_ns
+from spacegnc_util.ros.qos import EPISODE_QOS
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 #: A guidance (0.3 s), singularity-check (0.3 s) and sample (0.1 s) tick far ahead.

@@ -9,11 +9,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import rclpy
-from drl_guidance.core.motion_sync import episode_setup, sample_scenario
-from monte_carlo.graph import EpisodeGraph
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from rosgraph_msgs.msg import Clock
-from space_manipulator_dynamics.ros.conversions import ns_from_stamp
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.conversions import ns_from_stamp
+from spacegnc_util.ros.qos import EPISODE_QOS
 
 
 def wait_for_sim_time(domain_id: int, seconds: float, timeout: float = 120.0) -> None:

@@ -9,9 +9,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from drl_guidance.core.motion_sync import MotionSyncScenario, episode_setup
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
 from episodes import assert_same_episode, in_process, near_goal
-from monte_carlo.graph import EpisodeGraph
 from navigation.core.measurement import AttitudeNoise, ChannelNoise, NavNoiseConfig
 
 

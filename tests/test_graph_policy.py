@@ -3,11 +3,12 @@ and the shipped policy closes the same episode in the graph as in process."""
 
 from dataclasses import replace
 
-from drl_guidance.core.episode_setup import select_guidance
-from drl_guidance.core.motion_sync import MotionSyncSim, episode_setup
+from drl_guidance.core.selection import build_guidance, select_guidance
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.core.run import run_episode
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import episode_setup
 from episodes import assert_same_episode, near_goal
-from monte_carlo.core.episode import run_episode
-from monte_carlo.graph import EpisodeGraph
 
 
 def test_a_bad_policy_file_stops_the_guidance_node_at_start_up(tmp_path):
@@ -27,7 +28,7 @@ def test_the_shipped_policy_gives_the_in_process_episode_in_the_graph(tmp_path):
     scenario = near_goal()
     setup = episode_setup(scenario)
     learned = replace(setup, guidance=select_guidance(setup.guidance, 'ppo'))
-    reference = run_episode(scenario, learned.guidance.build())
-    assert MotionSyncSim(scenario).setup.guidance.kind == 'dls'   # the scenario is unchanged
+    reference = run_episode(setup, build_guidance(learned.guidance))
+    assert EpisodeSim(episode_setup(scenario)).setup.guidance.kind == 'dls'   # scenario unchanged
     outcome = EpisodeGraph(learned, tmp_path).run(timeout=240.0)
     assert_same_episode(outcome, reference, samples=150)

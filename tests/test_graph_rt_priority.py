@@ -7,9 +7,9 @@ import time
 from pathlib import Path
 
 import pytest
-from drl_guidance.core.motion_sync import episode_setup
+from episode_loop.graph import EpisodeGraph, check_rt_priority
+from episode_loop.tasks.motion_sync import episode_setup
 from episodes import assert_same_episode, in_process, near_goal
-from monte_carlo.graph import EpisodeGraph, check_rt_priority
 
 PRIORITY = 50
 

@@ -6,13 +6,13 @@ import subprocess
 import time
 
 import numpy as np
-from drl_guidance.core.motion_sync import episode_setup
+from episode_bags import info, read_messages
+from episode_loop.graph import EpisodeGraph, executable
+from episode_loop.tasks.motion_sync import episode_setup
 from episodes import near_goal
-from monte_carlo.bags import info, read_messages
-from monte_carlo.graph import EpisodeGraph, executable
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.ros.conversions import ns_from_stamp
+from spacegnc_util.ros.conversions import ns_from_stamp
 
 
 def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_path):
@@ -37,13 +37,13 @@ def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_pa
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain),
            'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'}
     monitor = subprocess.Popen(
-        [str(executable('monte_carlo', 'episode_monitor')), '--ros-args',
+        [str(executable('episode_loop', 'episode_monitor')), '--ros-args',
          '-p', f'episode_file:={tmp_path / "run" / "episode.yaml"}', '-p', 'use_sim_time:=true',
          '-p', f'result_file:={replayed}'], env=env, stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL)
     try:
         play = subprocess.run(
-            [str(executable('monte_carlo', 'replay')), '--ros-args', '-p', f'bag:={bag}',
+            [str(executable('episode_bags', 'replay')), '--ros-args', '-p', f'bag:={bag}',
              '-p', 'rate:=4.0', '-p', 'delay:=2.0',
              '-p', 'use_sim_time:=false'],
             env=env, capture_output=True, text=True, timeout=120)

@@ -12,6 +12,8 @@
   <maintainer email="maintainers@spacegnc.dev">spacegnc maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>episode_loop</exec_depend>
+  <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>space_manipulator_dynamics</exec_depend>
   <exec_depend>target_sim</exec_depend>
   <exec_depend>ctc_controller</exec_depend>

@@ -10,6 +10,9 @@
   <maintainer email="maintainers@spacegnc.dev">spacegnc maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>episode_loop</exec_depend>
+  <exec_depend>episode_bags</exec_depend>
+  <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>drl_guidance</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -11,8 +11,6 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('config/*.yaml')),
-        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
         ('share/' + package_name + '/scenarios', glob('scenarios/*.yaml')),
     ],
     install_requires=['setuptools'],
@@ -24,8 +22,5 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': [
         'spacegnc = monte_carlo.cli:main',
-        'episode_monitor = monte_carlo.episode_monitor_node:main',
-        'recorder = monte_carlo.recorder_node:main',
-        'replay = monte_carlo.replay_node:main',
     ]},
 )

@@ -12,6 +12,7 @@
   <maintainer email="maintainers@spacegnc.dev">spacegnc maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>space_manipulator_dynamics</exec_depend>
   <exec_depend>monte_carlo</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

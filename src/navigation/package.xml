@@ -11,6 +11,7 @@
   <maintainer email="maintainers@spacegnc.dev">spacegnc maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>space_manipulator_dynamics</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

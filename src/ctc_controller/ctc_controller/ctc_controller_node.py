@@ -14,7 +14,7 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_state_arrays,
     joint_state_msg,
@@ -24,12 +24,12 @@ from space_manipulator_dynamics.ros.conversions import (
     segment_arrays,
     wrench_msg,
 )
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.rejections import Rejections
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.rejections import Rejections
 from trajectory_msgs.msg import JointTrajectory
 
 from .core.ctc import ComputedTorqueController, ControllerSetup

@@ -1,6 +1,7 @@
 """Gymnasium environment of the motion-synchronisation episode (papers 000-002).
 
-An adapter around :class:`~drl_guidance.core.motion_sync.MotionSyncSim`: one ``step`` is one
+An adapter around the episode loop (:class:`~episode_loop.core.loop.EpisodeSim`) with the
+motion-synchronisation task: one ``step`` is one
 0.3 s guidance period. ``import drl_guidance.env`` registers it as ``MotionSync-v0``::
 
     import gymnasium as gym
@@ -10,7 +11,8 @@ An adapter around :class:`~drl_guidance.core.motion_sync.MotionSyncSim`: one ``s
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
-- action: (7,) float32 in [-1, 1], the desired joint rates over ``max_joint_rate`` (rad/s).
+- action: (n,) float32 in [-1, 1], one per arm joint of the scenario's servicer: the desired
+  joint rates over ``max_joint_rate`` (rad/s).
 - observation: (33,) float32, :func:`~drl_guidance.core.observation.build_observation`.
 - reward: :func:`~drl_guidance.core.reward.apf_reward` of the potential at the step's last
   error sample (10 Hz) against the previous step's; the terms are in ``info['reward_terms']``.
@@ -30,13 +32,14 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.core.pose_errors import PoseErrors
+from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.model import ServicerModel
 
-from .core.motion_sync import MotionSyncScenario, MotionSyncSim, Randomisation, sample_scenario
 from .core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE, build_observation
 from .core.reward import apf_potential, apf_reward
-from .core.task import PoseErrors
 
 ENV_ID = 'MotionSync-v0'
 
@@ -62,10 +65,12 @@ class MotionSyncEnv(gym.Env):
         self.max_joint_rate = float(max_joint_rate)
         self.base_scenario = replace(base_scenario or MotionSyncScenario(),
                                      duration=self.duration)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (7,), dtype=np.float32)
+        n_joints = len(ServicerModel(self.base_scenario.ctc.model).joint_names)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (n_joints,), dtype=np.float32)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (OBSERVATION_SIZE,),
                                                 dtype=np.float32)
-        self.sim: MotionSyncSim | None = None
+        self.sim: EpisodeSim | None = None
+        self.scenario: MotionSyncScenario | None = None
         self.servicer: ServicerModel | None = None
         self._potential = 0.0
 
@@ -77,13 +82,14 @@ class MotionSyncEnv(gym.Env):
             self.randomisation = options['randomisation']
         scenario = options.get('scenario')
         if scenario is None:
-            scenario = sample_scenario(self.np_random, self.randomisation, self.base_scenario)
+            scenario = TASK.sample(self.np_random, self.randomisation, self.base_scenario)
             scenario = replace(scenario, nav_seed=int(self.np_random.integers(2 ** 31)))
         elif not isinstance(scenario, MotionSyncScenario):
             raise TypeError(f"options['scenario'] must be a MotionSyncScenario, "
                             f'got {type(scenario).__name__}')
-        self.sim = MotionSyncSim(scenario)
-        model = self.sim.setup.guidance.dls.model
+        self.scenario = scenario
+        self.sim = EpisodeSim(TASK.setup(scenario))
+        model = self.sim.setup.guidance.model
         if self.servicer is None or self.servicer.config != model:
             self.servicer = ServicerModel(model)
         errors = self.sim.errors()
@@ -98,11 +104,11 @@ class MotionSyncEnv(gym.Env):
         _, errors = self.sim.step(action * self.max_joint_rate)[-1]   # the last 10 Hz sample
         potential = apf_potential(errors)
         terms = apf_reward(self._potential, potential,
-                           self.sim.scenario.thresholds.inside(errors))
+                           self.sim.setup.monitor.thresholds.inside(errors))
         self._potential = potential
         info = self._info(errors)
         info['reward_terms'] = terms
-        terminated = info['min_singular_value'] < self.sim.scenario.min_singular_value
+        terminated = info['min_singular_value'] < self.sim.setup.monitor.min_singular_value
         return (self._observation(), float(sum(terms.values())), bool(terminated),
                 bool(self.sim.done), info)
 
@@ -114,7 +120,7 @@ class MotionSyncEnv(gym.Env):
         return {
             't': self.sim.t,
             'errors': errors,
-            'inside': self.sim.scenario.thresholds.inside(errors),
+            'inside': self.sim.setup.monitor.thresholds.inside(errors),
             'min_singular_value': self.sim.smallest_singular_value(),
         }
 

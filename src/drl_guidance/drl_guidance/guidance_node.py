@@ -13,10 +13,13 @@ from functools import partial
 
 import numpy as np
 import pinocchio as pin
+from episode_loop.core.episode_setup import GuidanceSetup
+from episode_loop.core.nav_state import NavState
+from episode_loop.core.rates import RateIntegrator
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_state_arrays,
     odometry_arrays,
@@ -24,19 +27,17 @@ from space_manipulator_dynamics.ros.conversions import (
     seconds_from_ns,
     segment_msg,
 )
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.rejections import Rejections
-from space_manipulator_dynamics.ros.stamp_filter import subscribe_by_stamp
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from target_sim.core.setup import goal_twist
 from trajectory_msgs.msg import JointTrajectory
 
-from .core.episode_setup import GuidanceSetup, select_guidance
-from .core.nav_state import NavState
-from .core.rates import RateIntegrator
+from .core.selection import build_guidance, select_guidance
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
@@ -54,7 +55,7 @@ class GuidanceNode(GraphNode):
         setup = load_section(params['episode_file'], 'guidance', GuidanceSetup)
         if params['policy_file']:
             setup = select_guidance(setup, params['policy_file'])
-        self._guidance = setup.build()     # a bad policy file stops here, exit code 2
+        self._guidance = build_guidance(setup)     # a bad policy file stops here, exit code 2
         if setup.kind == 'policy':
             self.get_logger().info(f'acting with the policy {setup.policy_file}')
         self._names = self._guidance.servicer.joint_names

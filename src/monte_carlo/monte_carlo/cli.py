@@ -17,25 +17,25 @@ from pathlib import Path
 import numpy as np
 import yaml
 from drl_guidance.core.classical import DlsGuidance
-from drl_guidance.core.motion_sync import (
-    Q_M0_DEG,
-    MotionSyncScenario,
-    episode_setup,
-    sample_scenario,
-)
-from space_manipulator_dynamics.core.dataclass_io import from_dict
-
-from . import campaign_command
-from .bags.commands import bag_info, bag_play
-from .core.episode import EpisodeResult, run_episode
-from .figures import plot_ee_errors
-from .graph import (
+from episode_bags.commands import bag_info, bag_play
+from episode_loop.core.run import EpisodeResult, run_episode
+from episode_loop.graph import (
     EPISODE_NODES,
     EpisodeGraph,
     executable,
     launch_options,
     write_episode_file,
 )
+from episode_loop.tasks.motion_sync import (
+    Q_M0_DEG,
+    MotionSyncScenario,
+    episode_setup,
+    sample_scenario,
+)
+from spacegnc_util.core.dataclass_io import from_dict
+
+from . import campaign_command
+from .figures import plot_ee_errors
 
 #: Modules with ``register(subparsers)`` adding one ``spacegnc train SYSTEM`` each.
 TRAINERS = ('drl_guidance.training.command', 'multi_agent_docking.training')
@@ -66,7 +66,8 @@ def _episode(args: argparse.Namespace) -> int:
           f'{np.round(scenario.joint_offsets_deg, 1).tolist()} deg, grasp point '
           f'{np.round(scenario.grasp_point, 3).tolist()} m')
     start = time.perf_counter()
-    result = run_episode(scenario, DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    result = run_episode(episode_setup(scenario),
+                         DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
     wall = time.perf_counter() - start
     out = Path(args.out)
     figure = plot_ee_errors(result, out / 'ee_errors.png', scenario.thresholds.position,

@@ -11,9 +11,9 @@ matplotlib.use('Agg')          # headless: campaigns and CI have no display
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from episode_loop.core.run import EpisodeResult  # noqa: E402
 from scipy.stats import gaussian_kde  # noqa: E402
 
-from .core.episode import EpisodeResult  # noqa: E402
 from .core.statistics import Bin  # noqa: E402
 
 

@@ -18,19 +18,20 @@ from typing import Any
 
 import numpy as np
 import yaml
-from drl_guidance.core.episode_setup import EpisodeSetup, GuidanceSetup, select_guidance
-from drl_guidance.core.motion_sync import (
+from drl_guidance.core.selection import build_guidance, select_guidance
+from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
+from episode_loop.core.run import run_episode
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import (
     MotionSyncScenario,
     Randomisation,
     episode_setup,
     sample_scenario,
 )
-from space_manipulator_dynamics.core.dataclass_io import from_dict, to_dict
-from space_manipulator_dynamics.core.validation import require
+from spacegnc_util.core.dataclass_io import from_dict, to_dict
+from spacegnc_util.core.validation import require
 
-from .core.episode import run_episode
 from .core.scenario_file import CampaignSpec, RunSpec, merge
-from .graph import EpisodeGraph
 
 #: Sample rate of the error series kept for the envelope figure, Hz.
 SERIES_RATE_HZ = 1.0
@@ -127,7 +128,7 @@ class MotionSyncSystem:
             if spec.backend == 'ros':
                 result = _graph_result(spec, setup, scenario)
             else:
-                episode = run_episode(scenario, setup.guidance.build())
+                episode = run_episode(setup, build_guidance(setup.guidance))
                 v = episode.verdict
                 result = {'t': episode.t, 'along': episode.along, 'across': episode.across,
                           'attitude': episode.attitude, 'success': v.success,

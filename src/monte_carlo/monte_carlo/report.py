@@ -84,7 +84,7 @@ def _thresholds(campaign: dict) -> dict[str, float]:
     """The success thresholds in the plotted units (motion_sync's; others have none)."""
     if campaign['system'] != 'motion_sync':
         return {}
-    from drl_guidance.core.task import Thresholds
+    from episode_loop.core.pose_errors import Thresholds
     fixed = campaign['file']['fixed'].get('thresholds', {})
     thresholds = Thresholds(**fixed)
     return {'position': thresholds.position * 100, 'attitude': thresholds.attitude_deg}

@@ -25,8 +25,8 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
-from space_manipulator_dynamics.core.dataclass_io import from_dict
-from space_manipulator_dynamics.core.validation import require
+from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.validation import require
 
 from .core.comm import PERFECT, CommConfig
 from .core.config import N_AGENTS, TaskConfig

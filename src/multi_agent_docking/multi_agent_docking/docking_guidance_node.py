@@ -17,13 +17,13 @@ from typing import Any
 
 import torch
 from nav_msgs.msg import Odometry
-from space_manipulator_dynamics.ros.conversions import MessageRejected, ns_from_stamp
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.rejections import Rejections
+from spacegnc_util.ros.conversions import MessageRejected, ns_from_stamp
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.rejections import Rejections
 
 from .campaign import shipped_policy
 from .core.config import N_AGENTS

@@ -17,18 +17,18 @@ from typing import Any
 import torch
 from geometry_msgs.msg import WrenchStamped
 from rosgraph_msgs.msg import Clock
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     ns_from_stamp,
     stamp_from_ns,
 )
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.recorder_gate import recorder_listens
-from space_manipulator_dynamics.ros.rejections import Rejections
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.recorder_gate import recorder_listens
+from spacegnc_util.ros.rejections import Rejections
 
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode

@@ -3,7 +3,7 @@
 ``docking_plant``, ``comm_link`` and one ``docking_guidance`` per chaser (each loading its own
 actor file), and the ``recorder`` with ``--record``, all reading the ``docking`` section of one
 episode file, on one ``ROS_DOMAIN_ID``. Process management (start, watch, stop, logs) is the
-manipulator graph's :class:`monte_carlo.graph.EpisodeGraph`; only the node list differs. The
+manipulator graph's :class:`episode_loop.graph.EpisodeGraph`; only the node list differs. The
 plant writes the verdict row, which equals the in-process evaluation of the same seed.
 """
 
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
 
-from monte_carlo.graph import EpisodeGraph, GraphResult, launch_options, write_episode_file
+from episode_loop.graph import EpisodeGraph, GraphResult, launch_options, write_episode_file
 
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode, DockingEpisodeFile
@@ -42,7 +42,7 @@ class DockingGraph(EpisodeGraph):
         common = ['-p', f'episode_file:={episode_file}']
         try:
             if self.record is not None:       # first: it must see every message of step 0
-                self._start('monte_carlo', 'recorder', ['-p', f'output:={self.record}',
+                self._start('episode_bags', 'recorder', ['-p', f'output:={self.record}',
                                                         '-p', 'use_sim_time:=true'])
             self._start(PACKAGE, 'comm_link', common)
             for i in range(N_AGENTS):

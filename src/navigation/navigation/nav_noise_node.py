@@ -20,7 +20,7 @@ from geometry_msgs.msg import Pose, PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rclpy.publisher import Publisher
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_effort_arrays,
     joint_state_arrays,
@@ -28,11 +28,11 @@ from space_manipulator_dynamics.ros.conversions import (
     odometry_arrays,
     xyzquat_from_pose,
 )
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
 
 from .core.measurement import NavigationSetup, load_config
 

@@ -23,12 +23,7 @@ from geometry_msgs.msg import PoseStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from visualization_msgs.msg import MarkerArray
-
-from .core.plant import PlantSetup
-from .core.visuals import ServicerVisuals
-from .core.watchdog import EffortWatchdog
-from .ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_effort_arrays,
     joint_state_msg,
@@ -38,14 +33,19 @@ from .ros.conversions import (
     stamp_from_ns,
     wrench_array,
 )
-from .ros.episode_file import load_section
-from .ros.graph_node import GraphNode
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.recorder_gate import recorder_listens
+from spacegnc_util.ros.rejections import Rejections
+from visualization_msgs.msg import MarkerArray
+
+from .core.plant import PlantSetup
+from .core.visuals import ServicerVisuals
+from .core.watchdog import EffortWatchdog
 from .ros.markers import marker_array
-from .ros.node_main import run
-from .ros.params import Param, declare
-from .ros.qos import EPISODE_QOS
-from .ros.recorder_gate import recorder_listens
-from .ros.rejections import Rejections
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (plant section)'),

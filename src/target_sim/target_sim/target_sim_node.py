@@ -10,17 +10,17 @@ from __future__ import annotations
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from space_manipulator_dynamics.ros.conversions import (
+from space_manipulator_dynamics.ros.markers import marker_array
+from spacegnc_util.ros.conversions import (
     ns_from_stamp,
     odometry_msg,
     pose_stamped_msg,
 )
-from space_manipulator_dynamics.ros.episode_file import load_section
-from space_manipulator_dynamics.ros.graph_node import GraphNode
-from space_manipulator_dynamics.ros.markers import marker_array
-from space_manipulator_dynamics.ros.node_main import run
-from space_manipulator_dynamics.ros.params import Param, declare
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import EPISODE_QOS
 from visualization_msgs.msg import MarkerArray
 
 from .core.setup import TargetSetup, target_shapes

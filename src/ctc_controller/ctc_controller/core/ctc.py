@@ -24,7 +24,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
-from space_manipulator_dynamics.core.validation import require, require_positive
+from spacegnc_util.core.validation import require, require_positive
 
 from .setpoint import BaseReference, JointSegment
 

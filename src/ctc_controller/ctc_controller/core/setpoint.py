@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
-from space_manipulator_dynamics.core.validation import finite_vector, require
+from spacegnc_util.core.validation import finite_vector, require
 
 Vector = NDArray[np.float64]
 _ZERO6 = np.zeros(6)

@@ -16,16 +16,16 @@ from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.core.dataclass_io import to_dict
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros.conversions import (
     joint_effort_arrays,
     joint_state_msg,
     ns_from_stamp,
     odometry_msg,
     segment_msg,
 )
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.spinning import spin_until
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.spinning import spin_until
 from trajectory_msgs.msg import JointTrajectory
 
 DT_NS = 10_000_000

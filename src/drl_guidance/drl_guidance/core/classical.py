@@ -21,16 +21,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
+from episode_loop.core.nav_state import NavState
 from numpy.typing import ArrayLike, NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
-from space_manipulator_dynamics.core.validation import (
+from spacegnc_util.core.validation import (
     finite_vector,
     require_non_negative,
     require_positive,
 )
-
-from .nav_state import NavState
 
 Vector = NDArray[np.float64]
 

@@ -40,11 +40,10 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from episode_loop.core.nav_state import NavState
+from episode_loop.tasks.motion_sync import Q_M0_DEG
 from numpy.typing import ArrayLike, NDArray
 from space_manipulator_dynamics.core.model import ServicerModel
-
-from .motion_sync import Q_M0_DEG
-from .nav_state import NavState
 
 #: The nominal joint angles the joint entries are offsets from, rad.
 Q_M0 = np.deg2rad(np.asarray(Q_M0_DEG))

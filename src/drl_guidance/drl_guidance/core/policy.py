@@ -24,12 +24,12 @@ from typing import Any
 
 import numpy as np
 import torch
+from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
 from torch import nn
 
-from .nav_state import NavState
 from .observation import OBSERVATION_SIZE, build_observation
 
 FORMAT = 'spacegnc-policy/1'

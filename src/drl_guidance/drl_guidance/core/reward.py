@@ -24,7 +24,7 @@ paper 000's randomisation (initial errors ~1 m, ~18 deg), per 0.3 s step:
 
 from __future__ import annotations
 
-from .task import PoseErrors
+from episode_loop.core.pose_errors import PoseErrors
 
 #: Weight of each hyperbolic term of the potential.
 APF_GAIN = 10.0

@@ -7,7 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import yaml
-from space_manipulator_dynamics.core.dataclass_io import from_dict
+from spacegnc_util.core.dataclass_io import from_dict
 
 from .config import TrainConfig
 

@@ -9,14 +9,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from space_manipulator_dynamics.core.validation import (
+from episode_loop.tasks.motion_sync import Randomisation
+from spacegnc_util.core.validation import (
     require,
     require_choice,
     require_non_negative,
     require_positive,
 )
-
-from ..core.motion_sync import Randomisation
 
 LR_SCHEDULES = ('constant', 'linear')
 

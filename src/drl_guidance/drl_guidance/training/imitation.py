@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecEnv
 
+from ..core.selection import build_guidance
 from .config import ImitationConfig
 
 Array = NDArray[np.float32]
@@ -34,7 +35,7 @@ class ExpertLabels(gym.Wrapper):
 
     def reset(self, **kwargs):
         observation, info = self.env.reset(**kwargs)
-        self._expert = self.env.unwrapped.sim.setup.guidance.build()
+        self._expert = build_guidance(self.env.unwrapped.sim.setup.guidance)
         if self.enabled:
             info['expert_action'] = self._label()
         return observation, info

@@ -27,7 +27,7 @@ import numpy as np
 import stable_baselines3
 import torch
 import yaml
-from space_manipulator_dynamics.core.dataclass_io import from_dict, to_dict
+from spacegnc_util.core.dataclass_io import from_dict, to_dict
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
@@ -249,7 +249,8 @@ class TrainingRun:
                          'torch': str(torch.__version__)},
             'config': to_dict(self.config),
         }
-        meta = {'observation_size': OBSERVATION_SIZE, 'action_size': 7,
+        meta = {'observation_size': OBSERVATION_SIZE,
+                'action_size': int(model.action_space.shape[0]),
                 'hidden': list(self.config.ppo.hidden), 'activation': 'tanh',
                 'max_joint_rate': MAX_JOINT_RATE,
                 'observation_layout': [block.name for block in OBSERVATION_LAYOUT],

@@ -6,8 +6,9 @@ from dataclasses import replace
 import gymnasium as gym
 import numpy as np
 import pytest
-from drl_guidance.core.motion_sync import MotionSyncScenario, MotionSyncSim
 from drl_guidance.env import ENV_ID, MotionSyncEnv
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
 from gymnasium.utils.env_checker import check_env
 
 #: Joints that straighten the arm (every joint at 0): the GJM loses rank.
@@ -17,7 +18,7 @@ STRAIGHT_ARM_OFFSETS_DEG = (0.0, -285.0, 0.0, -210.0, 0.0, -75.0, 0.0)
 def at_goal() -> MotionSyncScenario:
     """The default scenario with the target moved so that the ee starts on the goal."""
     scenario = MotionSyncScenario(duration=3.0)
-    sim = MotionSyncSim(scenario)
+    sim = EpisodeSim(episode_setup(scenario))
     ee = sim.plant.servicer.ee_placement(sim.plant.q)
     along = float(sim.goal().translation[0] - ee.translation[0])
     return replace(scenario, target_distance=scenario.target_distance - along)
@@ -62,7 +63,7 @@ def test_a_pinned_scenario_is_used_as_is_and_actions_are_scaled():
     env = MotionSyncEnv(duration=3.0, max_joint_rate=0.03)
     scenario = MotionSyncScenario(omega_trg_deg=2.0, grasp_point=(0.1, -0.2), duration=1.5)
     env.reset(seed=0, options={'scenario': scenario})
-    assert env.sim.scenario is scenario
+    assert env.scenario is scenario
     _, _, _, _, info = env.step(np.ones(7, dtype=np.float32))
     np.testing.assert_allclose(env.sim.last_rates, 0.03)
     assert info['t'] == pytest.approx(0.3)

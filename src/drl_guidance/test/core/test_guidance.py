@@ -4,11 +4,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from drl_guidance.core.classical import DlsConfig, DlsGuidance, relative_goal_twist
-from drl_guidance.core.motion_sync import (
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.tasks.motion_sync import (
     Q_M0_DEG,
     MotionSyncScenario,
-    MotionSyncSim,
     Randomisation,
+    episode_setup,
     sample_scenario,
 )
 from target_sim.core.geometry import TargetGeometry
@@ -21,7 +22,7 @@ def baseline() -> DlsGuidance:
 
 
 def test_dls_rates_move_the_ee_toward_the_goal_within_the_rate_limit():
-    sim = MotionSyncSim(MotionSyncScenario(joint_offsets_deg=(5, -5, 5, -5, 5, -5, 5)))
+    sim = EpisodeSim(episode_setup(MotionSyncScenario(joint_offsets_deg=(5, -5, 5, -5, 5, -5, 5))))
     nav = sim.nav_state()
     rates = baseline()(nav)
     assert np.abs(rates).max() <= DlsConfig().max_joint_rate + 1e-15
@@ -37,10 +38,11 @@ def test_dls_rates_move_the_ee_toward_the_goal_within_the_rate_limit():
 
 
 def test_goal_is_still_relative_to_a_synchronised_base_and_drifts_with_omega_err():
-    synced = MotionSyncSim(MotionSyncScenario(omega_trg_deg=3.0, grasp_point=(0.3, -0.2)))
+    synced = EpisodeSim(episode_setup(
+        MotionSyncScenario(omega_trg_deg=3.0, grasp_point=(0.3, -0.2))))
     np.testing.assert_allclose(relative_goal_twist(synced.nav_state()), 0.0, atol=1e-15)
-    drifting = MotionSyncSim(MotionSyncScenario(omega_trg_deg=3.0, omega_err_deg=0.5,
-                                                grasp_point=(0.3, -0.2)))
+    drifting = EpisodeSim(episode_setup(
+        MotionSyncScenario(omega_trg_deg=3.0, omega_err_deg=0.5, grasp_point=(0.3, -0.2))))
     relative = relative_goal_twist(drifting.nav_state())
     assert relative[3] == pytest.approx(np.deg2rad(0.5))
     assert np.linalg.norm(relative[:3]) > 1e-3

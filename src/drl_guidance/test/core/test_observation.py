@@ -3,7 +3,6 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from drl_guidance.core.nav_state import NavState
 from drl_guidance.core.observation import (
     OBSERVATION_LAYOUT,
     OBSERVATION_SIZE,
@@ -12,6 +11,7 @@ from drl_guidance.core.observation import (
     observation_scales,
     raw_observation,
 )
+from episode_loop.core.nav_state import NavState
 from space_manipulator_dynamics.core.model import ServicerModel
 
 

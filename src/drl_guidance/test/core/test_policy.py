@@ -9,11 +9,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import torch
-from drl_guidance.core.episode_setup import GuidanceSetup, select_guidance
-from drl_guidance.core.motion_sync import MotionSyncScenario, MotionSyncSim
 from drl_guidance.core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE
 from drl_guidance.core.policy import ActorNetwork, load_policy, save_policy
+from drl_guidance.core.selection import build_guidance, select_guidance
 from drl_guidance.env import MotionSyncEnv
+from episode_loop.core.episode_setup import GuidanceSetup
+from episode_loop.core.loop import EpisodeSim
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
 
 META = {'observation_size': OBSERVATION_SIZE, 'action_size': 7, 'hidden': [16, 16],
         'activation': 'tanh', 'max_joint_rate': MAX_JOINT_RATE}
@@ -115,8 +117,8 @@ def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file):
         obs, _, terminated, truncated, info = env.step(policy.act(obs).astype(np.float32))
         env_errors.append(info['errors'])
         done = terminated or truncated
-    sim = MotionSyncSim(scenario)
-    guidance = select_guidance(sim.setup.guidance, str(policy_file)).build()
+    sim = EpisodeSim(episode_setup(scenario))
+    guidance = build_guidance(select_guidance(sim.setup.guidance, str(policy_file)))
     errors = []
     while not sim.done:
         errors.append(sim.step(guidance(sim.nav_state()))[-1][1])

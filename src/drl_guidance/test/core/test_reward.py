@@ -2,7 +2,7 @@
 
 import pytest
 from drl_guidance.core.reward import apf_potential, apf_reward
-from drl_guidance.core.task import PoseErrors
+from episode_loop.core.pose_errors import PoseErrors
 
 
 def test_potential_is_eq_9_in_metres_and_radians():

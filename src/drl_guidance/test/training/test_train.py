@@ -7,12 +7,12 @@ from dataclasses import replace
 
 import pytest
 import yaml
-from drl_guidance.core.motion_sync import Randomisation
 from drl_guidance.core.policy import load_policy
 from drl_guidance.training.command import default_config, load_config
 from drl_guidance.training.config import ImitationConfig, PpoConfig, TrainConfig
 from drl_guidance.training.run import train
-from space_manipulator_dynamics.core.dataclass_io import from_dict
+from episode_loop.tasks.motion_sync import Randomisation
+from spacegnc_util.core.dataclass_io import from_dict
 
 TINY = TrainConfig(
     steps=192, n_envs=1, episode_duration=6.0, checkpoint_every=64,

@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from space_manipulator_dynamics.core.dataclass_io import from_dict
-from space_manipulator_dynamics.core.validation import require
+from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.validation import require
 
 #: Top-level keys of a scenario file.
 FILE_KEYS = ('system', 'description', 'guidance', 'seed', 'runs', 'fixed', 'randomisation',

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from drl_guidance.core.motion_sync import MotionSyncScenario, Randomisation, sample_scenario
+from episode_loop.tasks.motion_sync import MotionSyncScenario, Randomisation, sample_scenario
 from monte_carlo.campaign import load_campaign, shipped_scenarios
 from monte_carlo.cli import main
 from monte_carlo.core.scenario_file import draw, parse_campaign, run_seed, run_spec

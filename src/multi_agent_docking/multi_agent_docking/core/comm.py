@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from space_manipulator_dynamics.core.validation import require, require_non_negative
+from spacegnc_util.core.validation import require, require_non_negative
 
 from .config import N_AGENTS
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from space_manipulator_dynamics.core.validation import (
+from spacegnc_util.core.validation import (
     require,
     require_non_negative,
     require_positive,

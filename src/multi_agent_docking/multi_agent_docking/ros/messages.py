@@ -16,7 +16,7 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from numpy.typing import ArrayLike, NDArray
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.ros.conversions import (
     MessageRejected,
     stamp_from_ns,
     wrench_array,

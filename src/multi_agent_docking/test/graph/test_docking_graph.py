@@ -9,14 +9,14 @@ import time
 
 import pytest
 import rclpy
+from episode_bags import info
 from geometry_msgs.msg import WrenchStamped
-from monte_carlo.bags import info
 from multi_agent_docking.core.episode import DockingEpisode, DockingEpisodeFile
 from multi_agent_docking.core.evaluation import evaluate
 from multi_agent_docking.core.lqr import LqrController
 from multi_agent_docking.graph import DockingGraph
 from multi_agent_docking.ros.messages import command_msg, command_topic
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.qos import EPISODE_QOS
 
 SEED = 6     # the LQR docks all three at 60.8 s: time for the saboteur's discovery
 

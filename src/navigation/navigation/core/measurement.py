@@ -40,8 +40,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 from numpy.typing import ArrayLike, NDArray
-from space_manipulator_dynamics.core.dataclass_io import from_dict
-from space_manipulator_dynamics.core.validation import (
+from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.validation import (
     require,
     require_non_negative,
     require_positive,

@@ -12,7 +12,7 @@ from navigation.core.measurement import (
     delay_ticks,
     load_config,
 )
-from space_manipulator_dynamics.core.dataclass_io import from_dict, to_dict
+from spacegnc_util.core.dataclass_io import from_dict, to_dict
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
 

@@ -28,9 +28,9 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.core.dataclass_io import to_dict
-from space_manipulator_dynamics.ros.conversions import NS, ns_from_stamp, stamp_from_ns
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
+from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros.conversions import NS, ns_from_stamp, stamp_from_ns
+from spacegnc_util.ros.qos import EPISODE_QOS
 
 NAMES = ['joint_1', 'joint_2', 'joint_3']
 Q = [0.1, -0.2, 0.3]

@@ -11,8 +11,12 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-
-from .validation import require, require_choice, require_non_negative, require_positive
+from spacegnc_util.core.validation import (
+    require,
+    require_choice,
+    require_non_negative,
+    require_positive,
+)
 
 #: Models shipped in the package (``urdf/<name>.urdf``).
 SHIPPED_MODELS = ('servicer_7dof', 'servicer_3dof')

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
+from spacegnc_util.core.validation import finite_vector, require
 
 from .config import ServicerConfig, resolve_urdf
-from .validation import finite_vector, require
 
 Vector = NDArray[np.float64]
 Matrix = NDArray[np.float64]

@@ -16,17 +16,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
-
-from .config import ServicerConfig
-from .integrator import LieGroupRK4
-from .model import ServicerModel
-from .validation import (
+from spacegnc_util.core.validation import (
     all_finite,
     finite_vector,
     require,
     require_non_negative,
     require_positive,
 )
+
+from .config import ServicerConfig
+from .integrator import LieGroupRK4
+from .model import ServicerModel
 
 Vector = NDArray[np.float64]
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .validation import require
+from spacegnc_util.core.validation import require
 
 
 @dataclass

@@ -1,1 +1,1 @@
-"""ROS adapters shared by every spacegnc node (cores never import this subpackage)."""
+"""ROS adapters of the plant: its markers."""

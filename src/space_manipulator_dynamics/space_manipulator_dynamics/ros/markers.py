@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from spacegnc_util.ros.conversions import pose_msg, stamp_from_ns
 from visualization_msgs.msg import Marker, MarkerArray
 
 from ..core.visuals import Shape
-from .conversions import pose_msg, stamp_from_ns
 
 _KINDS = {'box': Marker.CUBE, 'cylinder': Marker.CYLINDER}
 

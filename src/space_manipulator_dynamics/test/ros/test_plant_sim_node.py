@@ -12,17 +12,17 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
-from space_manipulator_dynamics.core.dataclass_io import to_dict
 from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
 from space_manipulator_dynamics.plant_sim_node import PlantSimNode
-from space_manipulator_dynamics.ros.conversions import (
+from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros.conversions import (
     joint_state_arrays,
     joint_state_msg,
     ns_from_stamp,
     wrench_msg,
 )
-from space_manipulator_dynamics.ros.qos import EPISODE_QOS
-from space_manipulator_dynamics.ros.spinning import spin_until
+from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.spinning import spin_until
 
 NAMES = tuple(f'joint{i}' for i in range(1, 8))
 DT_NS = 10_000_000

@@ -25,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 from space_manipulator_dynamics.core.integrator import LieGroupRK4
-from space_manipulator_dynamics.core.validation import finite_vector, require, require_positive
+from spacegnc_util.core.validation import finite_vector, require, require_positive
 
 from .geometry import TargetGeometry
 

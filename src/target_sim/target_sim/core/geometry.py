@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from space_manipulator_dynamics.core.validation import require, require_positive
+from spacegnc_util.core.validation import require, require_positive
 
 Matrix = NDArray[np.float64]
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
-from space_manipulator_dynamics.core.validation import finite_vector, require, require_non_negative
+from spacegnc_util.core.validation import finite_vector, require, require_non_negative
 
 from .geometry import TargetGeometry
 

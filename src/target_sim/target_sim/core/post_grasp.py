@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from space_manipulator_dynamics.core.validation import require, require_non_negative
+from spacegnc_util.core.validation import require, require_non_negative
 
 #: Paper 001: the desired position is inside a sphere of diameter 50 cm, m.
 DEFAULT_SPHERE_DIAMETER = 0.5

@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
-from space_manipulator_dynamics.core.validation import finite_vector, require_positive
 from space_manipulator_dynamics.core.visuals import Shape
+from spacegnc_util.core.validation import finite_vector, require_positive
 
 from .dynamics import TargetConfig, TargetSim
 from .grasp import desired_ee_pose

@@ -44,7 +44,7 @@ def test_core_module_imports_no_ros(path):
 
 def test_checker_catches_forbidden_imports():
     assert _violations(['rclpy.node', 'geometry_msgs.msg', 'numpy', 'rosbags.rosbag2',
-                        'space_manipulator_dynamics.ros.conversions',
+                        'spacegnc_util.ros.conversions',
                         'space_manipulator_dynamics.core.integrator']) == [
         'rclpy.node', 'geometry_msgs.msg', 'rosbags.rosbag2',
-        'space_manipulator_dynamics.ros.conversions']
+        'spacegnc_util.ros.conversions']

@@ -1,0 +1,39 @@
+"""The guidance law an episode's guidance section names: built fresh, or chosen by name."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from episode_loop.core.episode_setup import GuidanceSetup
+from episode_loop.core.nav_state import NavState
+from numpy.typing import NDArray
+
+from .classical import DlsConfig, DlsGuidance
+
+Guidance = Callable[[NavState], NDArray[np.float64]]
+
+
+def build_guidance(setup: GuidanceSetup) -> Guidance:
+    """A fresh guidance law (the learned ones keep state: build one per episode)."""
+    if setup.kind == 'policy':
+        from .policy import PolicyGuidance, load_policy  # torch only where it is used
+        return PolicyGuidance(load_policy(setup.policy_file), setup.model)
+    return DlsGuidance(DlsConfig(model=setup.model),
+                       np.array(setup.nominal_joints) if setup.nominal_joints else None)
+
+
+def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
+    """``setup`` with the guidance law named by ``guidance``.
+
+    ``classical`` (damped least squares), ``ppo`` (the policy shipped with the package) or the
+    path of a policy file; a policy is loaded once here, so a bad file fails before any episode.
+    """
+    if guidance == 'classical':
+        return replace(setup, kind='dls', policy_file='')
+    from .policy import SHIPPED_POLICY, load_policy
+    path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
+    load_policy(path)
+    return replace(setup, kind='policy', policy_file=str(path))

@@ -1,0 +1,57 @@
+"""The in-process episode: a guidance law closing the episode loop (:class:`EpisodeSim`).
+
+No ROS: this is what training, campaigns and the ROS graph's parity test compare against.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .episode_setup import EpisodeSetup
+from .loop import EpisodeSim
+from .nav_state import NavState
+from .verdict import Verdict, evaluate
+
+Guidance = Callable[[NavState], NDArray[np.float64]]
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """Time series (one sample per monitor period) and the verdict of one episode.
+
+    :param t: (k,) s.  :param along: (k,) m.  :param across: (k,) m.  :param attitude: (k,) rad.
+    :param min_singular_value: smallest GJM singular value seen at the guidance steps.
+    :param verdict: the papers' success verdict.
+    :param stopped_singular: the episode stopped early on a singular configuration.
+    """
+
+    t: NDArray[np.float64]
+    along: NDArray[np.float64]
+    across: NDArray[np.float64]
+    attitude: NDArray[np.float64]
+    min_singular_value: float
+    verdict: Verdict
+    stopped_singular: bool
+
+
+def run_episode(setup: EpisodeSetup, guidance: Guidance) -> EpisodeResult:
+    """Run one episode to its time limit or to a singular configuration."""
+    sim = EpisodeSim(setup)
+    monitor = setup.monitor
+    samples = []
+    min_sv = sim.smallest_singular_value()
+    singular = min_sv < monitor.min_singular_value
+    while not sim.done and not singular:
+        samples.extend(sim.step(guidance(sim.nav_state())))
+        sigma = sim.smallest_singular_value()
+        min_sv = min(min_sv, sigma)
+        singular = sigma < monitor.min_singular_value
+    t = np.array([s[0] for s in samples])
+    errors = np.array([s[1] for s in samples]).reshape(-1, 4)
+    inside = [monitor.thresholds.inside(s[1]) for s in samples]
+    verdict = evaluate(t, inside, monitor.period, monitor.thresholds.hold_time, singular)
+    return EpisodeResult(t, errors[:, 0], errors[:, 1], errors[:, 2], min_sv, verdict, singular)

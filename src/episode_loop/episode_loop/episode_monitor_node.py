@@ -1,0 +1,188 @@
+"""episode_monitor: the papers' errors and verdict, judged from the true states.
+
+At every sample tick it computes e_pax, e_ptx, e_alpha from the true ee pose, base attitude and
+goal (the errors of the task its section names, as the in-process loop judges them); at every
+check tick the smallest singular value of the GJM. It publishes them on ``episode/status``,
+and when the episode ends (time limit or singular configuration) the verdict, which it also
+writes to ``result_file``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
+from sensor_msgs.msg import JointState
+from space_manipulator_dynamics.core.model import ServicerModel
+from spacegnc_util.ros.conversions import (
+    MessageRejected,
+    joint_state_arrays,
+    odometry_arrays,
+    se3_from_pose,
+    seconds_from_ns,
+)
+from spacegnc_util.ros.episode_file import load_section
+from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.node_main import run
+from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.qos import ALIVE_QOS, EPISODE_QOS
+from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
+from std_msgs.msg import Empty
+
+from .core.episode_setup import MonitorSetup
+from .core.verdict import Verdict, evaluate
+from .tasks import get_task
+
+PARAMS = (
+    Param('episode_file', '', 'episode YAML written by spacegnc launch (monitor section)'),
+    Param('result_file', '', 'JSON file for the error series and verdict ("" = none)'),
+    Param('watch_nodes', ['plant_sim', 'target_sim', 'nav_noise', 'guidance', 'ctc_controller'],
+          'nodes whose disappearance from the graph ends the episode as a failure'),
+)
+
+
+class EpisodeMonitorNode(GraphNode):
+    """Judges one episode from the true states."""
+
+    def __init__(self) -> None:
+        super().__init__('episode_monitor')
+        params = declare(self, PARAMS)
+        self._setup = setup = load_section(params['episode_file'], 'monitor', MonitorSetup)
+        self._result_file = params['result_file']
+        self._task = get_task(setup.task)
+        self._servicer = ServicerModel(setup.servicer)
+        self._names = self._servicer.joint_names
+        self._sample_ns = round(setup.period * 1e9)
+        self._check_ns = round(setup.check_period * 1e9)
+        self._end_ns = round(setup.duration * 1e9)
+        self._next_sample = self._sample_ns
+        self._next_check = 0
+        self._stored: dict[str, dict[int, object]] = {'ee': {}, 'base': {}, 'joints': {},
+                                                      'goal': {}}
+        self._series: list[tuple[float, float, float, float]] = []
+        self._inside: list[bool] = []
+        self._min_sv = math.inf
+        self._verdict: Verdict | None = None
+        self._rejections = Rejections(self)
+        self._status = self.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
+        for name in params['watch_nodes']:
+            self.create_subscription(
+                Empty, f'episode/alive/{name}', lambda _msg: None, ALIVE_QOS,
+                event_callbacks=SubscriptionEventCallbacks(
+                    liveliness=lambda info, name=name: self._on_liveliness(name, info),
+                    use_default_callbacks=False))
+        for key, msg_type, topic, parse in (
+                ('ee', PoseStamped, 'servicer/ee/pose',
+                 lambda m: se3_from_pose(m.pose, 'servicer/ee/pose')),
+                ('base', Odometry, 'servicer/base/odom',
+                 lambda m: odometry_arrays(m, 'servicer/base/odom')[0]),
+                ('joints', JointState, 'servicer/joint_states',
+                 lambda m: joint_state_arrays(m, self._names, 'servicer/joint_states')[0]),
+                ('goal', PoseStamped, 'target/grasp/pose',
+                 lambda m: se3_from_pose(m.pose, 'target/grasp/pose'))):
+            subscribe_by_stamp(self, msg_type, topic, EPISODE_QOS, partial(self._wanted, key),
+                               partial(self._keep, key, topic, parse))
+
+    # --- inputs: keep only the ticks that are judged ---------------------------------------
+    def _wanted(self, key: str, ns: int) -> bool:
+        """A tick this input is judged at, not judged yet (the rest is never deserialised)."""
+        if self._verdict is not None:
+            return False
+        sample = key != 'joints' and ns % self._sample_ns == 0 and ns >= self._next_sample
+        check = key in ('joints', 'base') and ns % self._check_ns == 0 and ns >= self._next_check
+        return sample or check
+
+    def _keep(self, key: str, topic: str, parse, msg: object, ns: int) -> None:
+        try:
+            self._stored[key][ns] = parse(msg)
+        except MessageRejected as error:
+            self._rejections.reject(topic, error)
+            return
+        self._run()
+
+    def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
+        """A watched node whose liveliness lapses (its process died) ends the episode."""
+        if self._verdict is None and info.alive_count == 0 and info.alive_count_change < 0:
+            self.get_logger().error(f'lost node {name}')
+            self._finish(False, cause=f'lost_node:{name}')
+
+    # --- judging, tick by tick in time order -----------------------------------------------
+    def _run(self) -> None:
+        stored = self._stored
+        while self._verdict is None:
+            ns = min(self._next_sample, self._next_check)
+            is_sample, is_check = ns == self._next_sample, ns == self._next_check
+            if is_sample and not all(ns in stored[k] for k in ('ee', 'base', 'goal')):
+                return
+            if is_check and not all(ns in stored[k] for k in ('joints', 'base')):
+                return
+            base = stored['base'].pop(ns)
+            if is_sample:
+                self._sample(ns, base, stored['ee'].pop(ns), stored['goal'].pop(ns))
+                self._next_sample += self._sample_ns
+            singular = False
+            if is_check:
+                q = np.concatenate((base, stored['joints'].pop(ns)))
+                sigma = float(self._servicer.gjm_singular_values(q)[-1])
+                self._min_sv = min(self._min_sv, sigma)
+                singular = sigma < self._setup.min_singular_value
+                self._next_check += self._check_ns
+            if singular or ns >= self._end_ns:
+                self._finish(singular)
+
+    def _sample(self, ns: int, base_xyzquat: np.ndarray, ee: pin.SE3, goal: pin.SE3) -> None:
+        rotation = pin.Quaternion(base_xyzquat[3:7]).toRotationMatrix()
+        errors = self._task.errors(rotation, ee, goal)
+        inside = self._setup.thresholds.inside(errors)
+        t = seconds_from_ns(ns)
+        self._series.append((t, errors.along, errors.across, errors.attitude))
+        self._inside.append(inside)
+        self._publish(DiagnosticStatus.OK, 'running', {
+            't': t, 'along': errors.along, 'across': errors.across,
+            'attitude_deg': math.degrees(errors.attitude), 'inside': inside,
+            'min_singular_value': self._min_sv})
+
+    def _finish(self, singular: bool, cause: str = '') -> None:
+        """Judge the series; ``cause`` overrides the verdict's (a lost node)."""
+        series = np.array(self._series).reshape(-1, 4)
+        verdict = evaluate(series[:, 0], self._inside, self._setup.period,
+                           self._setup.thresholds.hold_time, singular)
+        if cause:
+            verdict = replace(verdict, success=False, cause=cause)
+        self._verdict = verdict
+        summary = {'success': verdict.success, 'first_entry': verdict.first_entry,
+                   'longest_inside': verdict.longest_inside, 'cause': verdict.cause,
+                   'min_singular_value': self._min_sv, 'stopped_singular': singular}
+        if self._result_file:       # write then rename: readers never see half a file
+            path = Path(self._result_file)
+            partial = path.with_name(path.name + '.partial')
+            partial.write_text(json.dumps({
+                **summary, 't': series[:, 0].tolist(), 'along': series[:, 1].tolist(),
+                'across': series[:, 2].tolist(), 'attitude': series[:, 3].tolist()}))
+            partial.replace(path)
+        level = DiagnosticStatus.OK if verdict.success else DiagnosticStatus.ERROR
+        self._publish(level, 'verdict: ' + ('success' if verdict.success
+                                            else f'failure ({verdict.cause})'), summary)
+        self.get_logger().info(f'episode over: {summary}')
+
+    def _publish(self, level: bytes, message: str, values: dict[str, object]) -> None:
+        status = DiagnosticStatus(level=level, name='episode_monitor', message=message,
+                                  hardware_id='spacegnc')
+        status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self._status.publish(array)
+
+
+def main(args: list[str] | None = None) -> None:
+    run(EpisodeMonitorNode, 'episode_monitor', args)

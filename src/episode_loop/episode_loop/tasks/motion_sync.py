@@ -1,0 +1,219 @@
+"""The motion-synchronisation task (paper 000): the ee held in front of a tumbling target.
+
+The first task on the episode loop (:mod:`episode_loop.core.loop`): its scenario, paper 000's
+randomisation, the scenario resolved into the episode's sections, and the papers' errors
+(:func:`~episode_loop.core.pose_errors.pose_errors`). Joint failures (paper 002) are this task
+with ``locks``.
+
+Scenario geometry (world frame = base frame at t = 0): the base sits at the origin (plus an
+initial offset), the target centre of mass at ``(target_distance, 0, 0)`` spinning about its
+major axis, the world x axis, at ``omega_trg + omega_err``; the base holds its station and spins
+at ``omega_trg`` about its own x axis (the "synchronised" base: both bodies turn about one line,
+so the grasp point is still in the base frame unless ``omega_err != 0``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import pinocchio as pin
+from ctc_controller.core.ctc import ControllerSetup, CtcConfig
+from navigation.core.measurement import NavigationSetup, NavNoiseConfig
+from numpy.typing import NDArray
+from space_manipulator_dynamics.core.config import ServicerConfig
+from space_manipulator_dynamics.core.model import ServicerModel
+from space_manipulator_dynamics.core.plant import JointLock, PlantConfig, PlantSetup
+from spacegnc_util.core.validation import require, require_positive
+from target_sim.core.dynamics import TargetConfig
+from target_sim.core.geometry import TargetGeometry
+from target_sim.core.setup import TargetSetup
+
+from ..core.episode_setup import EpisodeSetup, GuidanceSetup, MonitorSetup
+from ..core.pose_errors import PoseErrors, Thresholds, pose_errors
+
+#: Initial arm joints of papers 001/002, deg.
+Q_M0_DEG = (0.0, 285.0, 0.0, 210.0, 0.0, 75.0, 0.0)
+
+
+def _tuple(field_name: str, value: object, size: int) -> None:
+    values = np.asarray(value, dtype=float).reshape(-1)
+    require(values.size == size and bool(np.all(np.isfinite(values))), field_name,
+            f'expected {size} finite numbers, got {value!r}')
+
+
+def _whole(field_name: str, ratio: float, message: str) -> None:
+    require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1, field_name, message)
+
+
+@dataclass(frozen=True)
+class MotionSyncScenario:
+    """Everything that defines one episode; sampled per episode by :func:`sample_scenario`.
+
+    :param omega_trg_deg: target spin about its major axis, deg/s (paper 000: [-3, 3]).
+    :param omega_err_deg: target spin minus the base's synchronisation rate, deg/s.
+    :param base_offset: (3,) initial base position error from its station, world, m.
+    :param joint_offsets_deg: (7,) initial joints minus ``Q_M0_DEG``, deg.
+    :param grasp_point: (2,) grasp point ``(y, z)`` on the target face, target frame, m.
+    :param target: target geometry (radius, mass, ...).
+    :param target_distance: base to target centre of mass at t = 0, along x, m.
+    :param standoff: ee goal distance in front of the grasp point, m (paper 000: 0.4).
+    :param duration: episode length, s (paper 000: 420).
+    :param controller_rate_hz: control (and servicer integration) rate, Hz.
+    :param monitor_rate_hz: rate of the error series, and of the target's integration (a
+        torque-free body turning at a few deg/s: RK4 at 0.1 s is exact to ~1e-12).
+    :param guidance_period: guidance sample time, s (papers: 0.3).
+    :param min_singular_value: stop when the GJM's smallest singular value drops below it.
+    :param thresholds: the success region.
+    :param servicer: the true servicer (payload, base mode).
+    :param ctc: controller gains, limits and model.
+    :param locks: joint failures (paper 002).
+    :param navigation: measurement models between the true states and guidance / control.
+    :param nav_seed: seed of their noise.
+    """
+
+    omega_trg_deg: float = 1.0
+    omega_err_deg: float = 0.0
+    base_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    joint_offsets_deg: tuple[float, ...] = (0.0,) * 7
+    grasp_point: tuple[float, float] = (0.0, 0.0)
+    target: TargetGeometry = field(default_factory=TargetGeometry)
+    target_distance: float = 3.25
+    standoff: float = 0.4
+    duration: float = 420.0
+    controller_rate_hz: float = 100.0
+    monitor_rate_hz: float = 10.0
+    guidance_period: float = 0.3
+    min_singular_value: float = 0.02
+    thresholds: Thresholds = field(default_factory=Thresholds)
+    servicer: ServicerConfig = field(default_factory=ServicerConfig)
+    ctc: CtcConfig = field(default_factory=CtcConfig)
+    locks: tuple[JointLock, ...] = ()
+    navigation: NavNoiseConfig = field(default_factory=NavNoiseConfig)
+    nav_seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ('omega_trg_deg', 'omega_err_deg'):
+            require(bool(np.isfinite(getattr(self, name))), name, 'must be finite')
+        _tuple('base_offset', self.base_offset, 3)
+        _tuple('joint_offsets_deg', self.joint_offsets_deg, len(Q_M0_DEG))
+        _tuple('grasp_point', self.grasp_point, 2)
+        require(float(np.hypot(*self.grasp_point)) <= self.target.radius, 'grasp_point',
+                f'{self.grasp_point} is off the target face (radius {self.target.radius} m)')
+        for name in ('target_distance', 'duration', 'controller_rate_hz', 'monitor_rate_hz',
+                     'guidance_period'):
+            require_positive(name, getattr(self, name))
+        require(self.standoff >= 0.0, 'standoff', 'must be >= 0')
+        require(self.min_singular_value >= 0.0, 'min_singular_value', 'must be >= 0')
+        _whole('monitor_rate_hz', self.controller_rate_hz / self.monitor_rate_hz,
+               'must divide controller_rate_hz')
+        _whole('guidance_period', self.guidance_period * self.monitor_rate_hz,
+               'must be a whole number of monitor periods')
+        # The graph stops at the duration, the in-process episode at a guidance step: they are
+        # one episode only when these coincide.
+        _whole('duration', self.duration / self.guidance_period,
+               f'must be a whole number of guidance periods ({self.guidance_period} s)')
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.controller_rate_hz
+
+    @property
+    def monitor_dt(self) -> float:
+        return 1.0 / self.monitor_rate_hz
+
+    @property
+    def ticks_per_sample(self) -> int:
+        return int(round(self.controller_rate_hz / self.monitor_rate_hz))
+
+    @property
+    def samples_per_step(self) -> int:
+        return int(round(self.guidance_period * self.monitor_rate_hz))
+
+
+@dataclass(frozen=True)
+class Randomisation:
+    """Per-episode ranges of paper 000 (uniform)."""
+
+    omega_trg_deg: tuple[float, float] = (-3.0, 3.0)
+    omega_err_deg: tuple[float, float] = (0.0, 0.0)
+    base_offset: float = 0.25            # m, each axis in [-x, x]
+    joint_offset_deg: float = 15.0       # deg, each joint in [-x, x]
+    grasp_radius_fraction: float = 0.6   # grasp point uniform on this share of the face radius
+    target_radius: tuple[float, float] | None = None   # m; None keeps the nominal
+
+
+def sample_scenario(rng: np.random.Generator, randomisation: Randomisation | None = None,
+                    base: MotionSyncScenario | None = None) -> MotionSyncScenario:
+    """Draw one episode's conditions from ``rng`` around ``base``."""
+    rnd = randomisation or Randomisation()
+    base = base or MotionSyncScenario()
+    target = base.target
+    if rnd.target_radius is not None:
+        target = replace(target, radius=float(rng.uniform(*rnd.target_radius)))
+    rho = rnd.grasp_radius_fraction * target.radius * np.sqrt(rng.uniform())
+    phi = rng.uniform(0.0, 2.0 * np.pi)
+    return replace(
+        base,
+        omega_trg_deg=float(rng.uniform(*rnd.omega_trg_deg)),
+        omega_err_deg=float(rng.uniform(*rnd.omega_err_deg)),
+        base_offset=tuple(rng.uniform(-rnd.base_offset, rnd.base_offset, 3).tolist()),
+        joint_offsets_deg=tuple(
+            rng.uniform(-rnd.joint_offset_deg, rnd.joint_offset_deg, len(Q_M0_DEG)).tolist()),
+        grasp_point=(float(rho * np.cos(phi)), float(rho * np.sin(phi))),
+        target=target,
+    )
+
+
+def episode_setup(scenario: MotionSyncScenario) -> EpisodeSetup:
+    """Resolve a scenario into the sections every block of the episode needs."""
+    sc = scenario
+    omega_base = float(np.deg2rad(sc.omega_trg_deg))
+    omega_target = float(np.deg2rad(sc.omega_trg_deg + sc.omega_err_deg))
+    joints0 = np.deg2rad(np.asarray(Q_M0_DEG) + np.asarray(sc.joint_offsets_deg))
+    q0 = ServicerModel(sc.servicer).configuration(sc.base_offset, joints=joints0)
+    v0 = np.zeros(q0.size - 1)
+    v0[3] = omega_base                        # the base spins with the target, about x
+    arm_q0 = tuple(joints0.tolist())
+    return EpisodeSetup(
+        plant=PlantSetup(PlantConfig(sc.servicer, sc.dt, sc.locks), tuple(q0.tolist()),
+                         tuple(v0.tolist()), sc.duration),
+        target=TargetSetup(
+            TargetConfig(geometry=sc.target, position=(sc.target_distance, 0.0, 0.0),
+                         angular_velocity=(omega_target, 0.0, 0.0)),
+            grasp_point=(sc.target.face_offset, *sc.grasp_point), standoff=sc.standoff,
+            period=sc.monitor_dt),
+        navigation=NavigationSetup(
+            replace(sc.navigation, servicer_period=sc.dt, target_period=sc.monitor_dt),
+            sc.nav_seed),
+        controller=ControllerSetup(sc.ctc, base_omega_world=(omega_base, 0.0, 0.0),
+                                   arm_q0=arm_q0, rate_hz=sc.controller_rate_hz,
+                                   setpoint_period=sc.guidance_period),
+        guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
+                               nominal_joints=tuple(np.deg2rad(Q_M0_DEG).tolist()),
+                               arm_q0=arm_q0),
+        monitor=MonitorSetup(MotionSyncTask.name, sc.thresholds, sc.duration, sc.monitor_dt,
+                             sc.guidance_period, sc.min_singular_value, sc.servicer),
+    )
+
+
+class MotionSyncTask:
+    """Paper 000's task on the episode loop (see :class:`~episode_loop.core.task.Task`)."""
+
+    name = 'motion_sync'
+    scenario_type = MotionSyncScenario
+    randomisation_type = Randomisation
+
+    def sample(self, rng: np.random.Generator, randomisation: Randomisation | None = None,
+               base: MotionSyncScenario | None = None) -> MotionSyncScenario:
+        return sample_scenario(rng, randomisation, base)
+
+    def setup(self, scenario: MotionSyncScenario) -> EpisodeSetup:
+        return episode_setup(scenario)
+
+    def errors(self, base_rotation: NDArray[np.float64], ee: pin.SE3,
+               goal: pin.SE3) -> PoseErrors:
+        return pose_errors(base_rotation, ee, goal)
+
+
+TASK = MotionSyncTask()

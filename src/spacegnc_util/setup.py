@@ -1,0 +1,21 @@
+from setuptools import find_packages, setup
+
+package_name = 'spacegnc_util'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='spacegnc maintainers',
+    maintainer_email='maintainers@spacegnc.dev',
+    description='Shared plumbing: validated configs from YAML, node start-up, parameters, QoS, '
+                'the topic contract, message conversions, the lockstep join.',
+    license='Apache-2.0',
+    extras_require={'test': ['pytest']},
+)

@@ -1,0 +1,1 @@
+"""ROS adapters shared by every spacegnc node (cores never import this subpackage)."""
