@@ -1,9 +1,11 @@
 """The core layer is plain Python: no ROS, message or bag library in any ``core`` module.
 
-Walks every ``src/<pkg>/<pkg>/core/**/*.py``, parses it with :mod:`ast` (nothing is imported)
-and fails naming the file, line and module of each forbidden import.  Catches ``import x``,
-``from x import y`` and literal ``importlib.import_module('x')`` / ``__import__('x')``, at any
-depth (inside functions and ``if TYPE_CHECKING:`` blocks too).  See STYLE.md, principle 1.
+Walks every ``src/<pkg>/<pkg>/core/**/*.py`` (and the episode loop's ``tasks``, pure too),
+parses it with :mod:`ast` (nothing is imported) and fails naming the file, line and module of
+each forbidden import.  Catches ``import x``, ``from x import y`` and literal
+``importlib.import_module('x')`` / ``__import__('x')``, at any depth (inside functions and
+``if TYPE_CHECKING:`` blocks too).  Another spacegnc package is reached only through its own
+pure modules (``core``, ``tasks``), never its nodes or ROS adapters.  See STYLE.md, principle 1.
 """
 
 import ast
@@ -15,6 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 # FORBIDDEN_SUFFIXES (the ROS interface packages: sensor_msgs, nav_msgs, ...) is forbidden too.
 FORBIDDEN = (
     'rclpy',
+    'rosbag2_py',
     'rosbags',
     'mcap',
     'mcap_ros2',
@@ -22,16 +25,22 @@ FORBIDDEN = (
     'launch_ros',
     'ament_index_python',
 )
-FORBIDDEN_SUFFIXES = ('_msgs',)
+FORBIDDEN_SUFFIXES = ('_msgs', '_interfaces')
+#: The pure subpackages of a spacegnc package, the only ones a core module may import.
+PURE = ('core', 'tasks')
+PACKAGES = {path.parent.name for path in REPO.glob('src/*/package.xml')}
 
 
 def core_files() -> list[Path]:
-    """Every Python file of every package's ``core`` subpackage, sorted."""
-    return sorted(REPO.glob('src/*/*/core/**/*.py'))
+    """Every Python file of every package's pure subpackages, sorted."""
+    return sorted(path for package in PACKAGES for pure in PURE
+                  for path in REPO.glob(f'src/{package}/{package}/{pure}/**/*.py'))
 
 
 def is_forbidden(module: str) -> bool:
-    top = module.split('.')[0]
+    top, _, rest = module.partition('.')
+    if top in PACKAGES:
+        return rest.split('.')[0] not in PURE
     return top in FORBIDDEN or top.endswith(FORBIDDEN_SUFFIXES)
 
 
@@ -101,6 +110,11 @@ def test_checker_flags_every_form_of_forbidden_import():
             "    return __import__('rosbags')",
             'import launchpad',
             'import msgs_tools',
+            'from rcl_interfaces.msg import Parameter',
+            'from spacegnc_util.ros.conversions import pose_msg',
+            'from spacegnc_util.core.validation import require',
+            'from episode_loop.tasks.motion_sync import Q_M0_DEG',
+            'import episode_loop.graph',
         ]
     )
     flagged = sorted(module for _, module in imported_modules(source) if is_forbidden(module))
@@ -114,5 +128,8 @@ def test_checker_flags_every_form_of_forbidden_import():
             'launch_ros',
             'ament_index_python',
             'rosbags',
+            'rcl_interfaces.msg',
+            'spacegnc_util.ros.conversions',
+            'episode_loop.graph',
         ]
     )

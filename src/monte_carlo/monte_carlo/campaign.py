@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
+from spacegnc_util.core.dataclass_io import read_yaml
 from tqdm import tqdm
 
 from .core.results import ResultsStore
@@ -58,11 +58,7 @@ def load_campaign(name_or_path: str, seed: int | None = None, guidance: str | No
         if not path.is_file():
             raise ValueError(f'scenario: no shipped scenario {name_or_path!r} (one of '
                              f'{", ".join(shipped_scenarios())}; or a .yaml file)')
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ValueError(f'scenario: cannot read {path}: {exc}') from None
-    campaign = parse_campaign(data, path.stem)
+    campaign = parse_campaign(read_yaml(path, 'scenario'), path.stem)
     changes = {'seed': seed, 'guidance': guidance}
     campaign = replace(campaign, **{k: v for k, v in changes.items() if v is not None})
     if values:

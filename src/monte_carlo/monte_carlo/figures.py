@@ -5,16 +5,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from episode_loop.core.run import EpisodeResult
+from scipy.stats import gaussian_kde
+from spacegnc_util.plotting import pyplot as plt
 
-matplotlib.use('Agg')          # headless: campaigns and CI have no display
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from episode_loop.core.run import EpisodeResult  # noqa: E402
-from scipy.stats import gaussian_kde  # noqa: E402
-
-from .core.statistics import Bin  # noqa: E402
+from .core.statistics import Bin
 
 
 def plot_ee_errors(result: EpisodeResult, path: Path, threshold_m: float,

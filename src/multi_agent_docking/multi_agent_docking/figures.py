@@ -6,13 +6,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from spacegnc_util.plotting import pyplot as plt
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .core.config import PORTS_0  # noqa: E402
+from .core.config import PORTS_0
 
 
 def plot_training_curve(rows: Sequence[dict], path: Path) -> Path:

@@ -6,8 +6,7 @@ import argparse
 from dataclasses import replace
 from pathlib import Path
 
-import yaml
-from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.dataclass_io import load_yaml
 
 from .config import TrainConfig
 
@@ -41,12 +40,7 @@ def register(trainers: argparse._SubParsersAction) -> None:
 
 
 def load_config(path: Path | None) -> TrainConfig:
-    path = Path(path or default_config())
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ValueError(f'config: cannot read {path}: {exc}') from None
-    return from_dict(TrainConfig, data or {}, Path(path).name)
+    return load_yaml(TrainConfig, path or default_config(), 'config')
 
 
 def _train(args: argparse.Namespace) -> int:

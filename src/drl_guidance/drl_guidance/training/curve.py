@@ -5,11 +5,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from spacegnc_util.plotting import pyplot as plt
 
 
 def plot_training_curve(progress_csv: Path, png: Path, warm_start_return: float | None = None,

@@ -27,7 +27,7 @@ import numpy as np
 import stable_baselines3
 import torch
 import yaml
-from spacegnc_util.core.dataclass_io import from_dict, to_dict
+from spacegnc_util.core.dataclass_io import load_yaml, to_dict
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
@@ -144,7 +144,7 @@ class TrainingRun:
         """Write config.yaml, or on resume check it is the same run (``steps`` may grow)."""
         path = self.out / 'config.yaml'
         if resume and path.is_file():
-            saved = from_dict(TrainConfig, yaml.safe_load(path.read_text()), 'config.yaml')
+            saved = load_yaml(TrainConfig, path, 'config')
             if replace(saved, steps=self.config.steps) != self.config:
                 raise ValueError(f'{path}: --resume with settings that differ from the run in '
                                  f'{self.out} (only --steps may change)')

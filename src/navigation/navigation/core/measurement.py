@@ -38,9 +38,8 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
-import yaml
 from numpy.typing import ArrayLike, NDArray
-from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.dataclass_io import load_yaml
 from spacegnc_util.core.validation import (
     require,
     require_non_negative,
@@ -193,14 +192,7 @@ def load_config(path: str | Path) -> NavNoiseConfig:
     """
     if not str(path):
         return NavNoiseConfig()
-    file = Path(path)
-    try:
-        data = yaml.safe_load(file.read_text())
-    except OSError as exc:
-        raise ValueError(f'config_file: cannot read {file}: {exc.strerror}') from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f'config_file: {file} is not valid YAML: {exc}') from None
-    return from_dict(NavNoiseConfig, {} if data is None else data, file.name)
+    return load_yaml(NavNoiseConfig, path, 'config_file')
 
 
 def delay_ticks(delay: float, period: float) -> int:

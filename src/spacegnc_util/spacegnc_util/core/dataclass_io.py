@@ -1,7 +1,8 @@
 """Frozen config dataclasses <-> plain dicts (YAML), strictly: the bad field is always named.
 
-Used for scenario and episode files: ``from_dict`` rejects unknown keys, wrong types and (through
-each dataclass's ``__post_init__``) impossible values, with the dotted path of the field.
+Used for scenario, episode, noise and training files: ``from_dict`` rejects unknown keys, wrong
+types and (through each dataclass's ``__post_init__``) impossible values, with the dotted path of
+the field; :func:`load_yaml` reads such a file, naming the setting that gave its path.
 """
 
 from __future__ import annotations
@@ -9,7 +10,10 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
+from pathlib import Path
 from typing import Any, TypeVar
+
+import yaml
 
 T = TypeVar('T')
 
@@ -24,6 +28,28 @@ def to_dict(obj: Any) -> Any:
     if hasattr(obj, 'tolist'):
         return obj.tolist()
     return obj
+
+
+def read_yaml(path: str | Path, field: str) -> Any:
+    """The YAML document in ``path`` (``None`` for an empty file).
+
+    :raises ValueError: ``'<field>: cannot read <path>: <reason>'`` for a missing or unreadable
+        file or invalid YAML; ``field`` is the setting the path came from.
+    """
+    file = Path(path)
+    try:
+        return yaml.safe_load(file.read_text())
+    except OSError as exc:
+        raise ValueError(f'{field}: cannot read {file}: {exc.strerror or exc}') from None
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{field}: cannot read {file}: {exc}') from None
+
+
+def load_yaml(cls: type[T], path: str | Path, field: str) -> T:
+    """``cls`` from the YAML file ``path`` (an empty file gives the defaults); errors name
+    ``field`` for the file itself and the file name and dotted key for a bad value."""
+    data = read_yaml(path, field)
+    return from_dict(cls, {} if data is None else data, Path(path).name)
 
 
 def from_dict(cls: type[T], data: Any, path: str = '') -> T:

@@ -5,9 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TypeVar
 
-import yaml
-
-from ..core.dataclass_io import from_dict
+from ..core.dataclass_io import from_dict, read_yaml
 
 T = TypeVar('T')
 
@@ -20,12 +18,7 @@ def load_section(path: str, section: str, cls: type[T]) -> T:
     if not path:
         raise ValueError('episode_file: parameter not set (spacegnc launch sets it)')
     file = Path(path)
-    try:
-        data = yaml.safe_load(file.read_text())
-    except OSError as exc:
-        raise ValueError(f'episode_file: cannot read {file}: {exc.strerror}') from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f'episode_file: {file} is not valid YAML: {exc}') from None
+    data = read_yaml(file, 'episode_file')
     if not isinstance(data, dict) or section not in data:
         raise ValueError(f'episode_file: {file} has no {section!r} section')
     return from_dict(cls, data[section], f'{file.name}:{section}')
