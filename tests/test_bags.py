@@ -181,7 +181,7 @@ def record(procs: Processes, bag: Path, count: int, stop: signal.Signals,
            chunk_size: int = 16384) -> subprocess.Popen:
     """Record ``count`` messages per topic; stop the recorder with ``stop`` once published."""
     recorder = procs.node('recorder', '--params-file',
-                          str(REPO / 'src/monte_carlo/config/recorder.yaml'),
+                          str(REPO / 'src/episode_bags/config/recorder.yaml'),
                           '-p', f'output:={bag}', '-p', f'chunk_size:={chunk_size}')
     procs.python('publisher', PUBLISHER, count, 0.01)
     assert procs.wait('publisher', 60) == 0, procs.log('publisher')
@@ -298,7 +298,7 @@ def test_replay_at_rate_2_sends_the_same_messages_in_about_half_the_time(recorde
     listener = processes.python('listener', LISTENER, out, 3 * N, 60)
     processes.wait_for(lambda: 'ready' in processes.log('listener'), 'listener')
     replay = processes.node('replay', '--params-file',
-                            str(REPO / 'src/monte_carlo/config/replay.yaml'),
+                            str(REPO / 'src/episode_bags/config/replay.yaml'),
                             '-p', f'bag:={recorded}', '-p', 'rate:=2.0',
                             '-p', 'wait_for_subscribers:=1', '-p', 'delay:=0.2')
     assert processes.wait('replay', 60) == 0, processes.log('replay')
@@ -350,10 +350,10 @@ def test_spacegnc_bag_play_synthesises_clock_and_exits_0_then_2_on_bad_input(
         assert bad.stderr.count('\n') == 1 and needle in bad.stderr, bad.stderr
 
 
-def test_only_monte_carlo_bags_imports_a_bag_library():
+def test_only_episode_bags_imports_a_bag_library():
     """STYLE.md, Bags: one module family owns bag I/O (tests read with the other library)."""
     bag_libraries = {'mcap', 'mcap_ros2', 'rosbags'}
-    owner = REPO / 'src/monte_carlo/monte_carlo/bags'
+    owner = REPO / 'src/episode_bags/episode_bags'
     offenders = []
     for path in sorted((REPO / 'src').glob('*/*/**/*.py')):
         if owner in path.parents or '/test/' in str(path.relative_to(REPO)):

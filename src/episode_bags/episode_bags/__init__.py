@@ -1,4 +1,4 @@
-"""Bag I/O of spacegnc: the one place that reads and writes bags (``mcap`` underneath).
+"""Bag I/O of spacegnc: the one place that reads and writes bags (``mcap``, ``rosbags``).
 
 A bag is a rosbag2 directory with MCAP storage, as ``ros2 bag record -s mcap`` writes it:
 ``metadata.yaml`` (rosbag2 version 9) and ``<name>_0.mcap`` (``ros2`` profile, CDR messages,

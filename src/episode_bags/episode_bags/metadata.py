@@ -3,23 +3,31 @@
 Version 9 stores each topic's ``offered_qos_profiles`` as a YAML list with lowercase policy
 names (versions up to 8 stored a YAML string with enum numbers). ``ros2 bag`` uses the file to
 find the storage files and to show ``ros2 bag info`` without opening them; rosbags requires it.
+
+The layout is rosbags' (``rosbags.rosbag2.metadata.Metadata``, the mapping its writer dumps),
+but rosbags builds that mapping inline in ``Writer.close``, once, from its own connections: it
+has no function to call. Ours is rewritten after every chunk that reaches the disk, so that
+after a SIGKILL it counts what the complete chunks hold (see :mod:`.writer`).
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from .summary import BagInfo
 
+if TYPE_CHECKING:
+    from rosbags.rosbag2.metadata import Metadata
+
 VERSION = 9
 ROS_DISTRO = 'jazzy'
 
 
-def bagfile_information(info: BagInfo) -> dict[str, Any]:
+def bagfile_information(info: BagInfo) -> Metadata:
     """The ``rosbag2_bagfile_information`` mapping of ``info``."""
     start = info.start_ns if info.message_count else 0
     duration = info.duration_ns

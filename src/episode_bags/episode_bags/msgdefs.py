@@ -5,7 +5,8 @@ then each type it uses after 80 ``=`` and ``MSG: <name>``), and its channel carr
 RIHS01 hash. rosbags builds both (``Typestore.generate_msgdef``, ``Typestore.hash_rihs01``); its
 writer does the same, and its reader checks each hash against the schema it parses, so our bags
 pass the check of the library they are tested with. The text has no comments, unlike the
-``.msg`` file that ``ros2 bag record`` copies: only what a decoder needs.
+``.msg`` file that ``ros2 bag record`` copies: only what a decoder needs. The hash is rosidl's
+but for ``char`` fields (``std_msgs/msg/Char``), which rosbags hashes as char and rosidl as uint8.
 
 The types are those of rosbags' ROS 2 Jazzy store. A type it lacks (an interface newer than the
 store, like ``nav_msgs/msg/Goals``, or a workspace's own) is parsed by rosbags
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import importlib.util
 from collections.abc import Iterator
+from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,13 +27,18 @@ from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typest
 
 if TYPE_CHECKING:
     from rosbags.interfaces.typing import Fielddefs, Typesdict
-
-#: Where definitions and hashes come from: rosbags' Jazzy store, plus the types parsed so far.
-STORE = get_typestore(Stores.ROS2_JAZZY)
+    from rosbags.typesys.store import Typestore
 
 
 class DefinitionNotFoundError(LookupError):
     """Neither rosbags' store nor an installed ``.msg`` file defines a type it needs."""
+
+
+@cache
+def store() -> Typestore:
+    """Where definitions and hashes come from: rosbags' Jazzy store, plus the types parsed so
+    far. Built on first use (80 ms), not on import: ``spacegnc bag info`` never needs it."""
+    return get_typestore(Stores.ROS2_JAZZY)
 
 
 def message_definition(type_name: str) -> str:
@@ -40,7 +47,7 @@ def message_definition(type_name: str) -> str:
     :raises DefinitionNotFoundError: naming the type that is nowhere defined.
     """
     _add_to_store(type_name)
-    return STORE.generate_msgdef(type_name, ros_version=2)[0]
+    return store().generate_msgdef(type_name, ros_version=2)[0]
 
 
 def type_hash(type_name: str) -> str:
@@ -49,7 +56,7 @@ def type_hash(type_name: str) -> str:
         _add_to_store(type_name)
     except DefinitionNotFoundError:
         return ''
-    return STORE.hash_rihs01(type_name)
+    return store().hash_rihs01(type_name)
 
 
 def interface_file(type_name: str, suffix: str) -> Path:
@@ -73,12 +80,13 @@ def interface_file(type_name: str, suffix: str) -> Path:
 
 
 def _add_to_store(type_name: str) -> None:
-    """Parse ``type_name`` and the types it uses into :data:`STORE` unless it has them."""
+    """Parse ``type_name`` and the types it uses into :func:`store` unless it has them."""
+    types = store()
     parsed: Typesdict = {}
     pending = [type_name]
     while pending:
         name = pending.pop()
-        if name in STORE.fielddefs or name in parsed:
+        if name in types.fielddefs or name in parsed:
             continue
         path = interface_file(name, '.msg')
         try:
@@ -89,7 +97,7 @@ def _add_to_store(type_name: str) -> None:
             raise DefinitionNotFoundError(f'{name}: {path} does not parse: {exc}') from None
         pending += _used_types(parsed[name][1])
     if parsed:
-        STORE.register(parsed)
+        types.register(parsed)
 
 
 def _used_types(fields: Fielddefs) -> Iterator[str]:

@@ -1,7 +1,7 @@
 """BagWriter: a rosbag2 directory (``metadata.yaml`` + ``<name>_0.mcap``) written with ``mcap``.
 
 The MCAP file follows the ``ros2`` profile as rosbag2's MCAP storage writes it: ``cdr`` channels,
-one ``ros2msg`` schema per type (the complete definition from the installed ``.msg`` files),
+one ``ros2msg`` schema per type (the complete definition, from rosbags: :mod:`.msgdefs`),
 each channel's ``offered_qos_profiles`` (YAML) and ``topic_type_hash`` in its metadata, and at
 close a ``rosbag2`` metadata record holding the serialised bag metadata. Messages are the CDR
 bytes as received, written untouched.
@@ -126,9 +126,9 @@ class BagWriter:
         """Register ``topic`` of ``type_name`` (``pkg/msg/Type``) before writing to it.
 
         :param offered_qos_profiles: the publishers' QoS (rosbag2 v9 dicts, see :mod:`.ros`).
-        :param definition: the schema text; default: built from the installed ``.msg`` files
-            (an uninstalled type gets no schema: readers then need the type from elsewhere).
-        :param type_hash: the RIHS01 hash; default: from the installed type description.
+        :param definition: the schema text; default: rosbags' (:mod:`.msgdefs`; a type defined
+            nowhere gets no schema: readers then need the type from elsewhere).
+        :param type_hash: the RIHS01 hash; default: rosbags'.
         :raises BagError: if ``topic`` is already registered.
         """
         self._check_open()

@@ -7,13 +7,19 @@ Killed writers are simulated by closing the file without a footer and by cutting
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
-from episode_bags import BagError, BagWriter, info, read_messages, repair
-from episode_bags.msgdefs import SEPARATOR, message_definition, type_hash
+from episode_bags import BagError, BagWriter, info, msgdefs, read_messages, repair
+from episode_bags.msgdefs import (
+    DefinitionNotFoundError,
+    interface_file,
+    message_definition,
+    type_hash,
+)
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
@@ -31,6 +37,14 @@ QOS = {'history': 'unknown', 'depth': 0, 'reliability': 'reliable',
        'avoid_ros_namespace_conventions': False}
 T0 = 1_700_000_000_000_000_000
 DT = 10_000_000
+SEPARATOR = '=' * 80
+# What spacegnc's nodes publish, and the graph's own /rosout and /parameter_events.
+SPACEGNC_TYPES = [
+    'sensor_msgs/msg/JointState', 'nav_msgs/msg/Odometry', 'geometry_msgs/msg/Pose',
+    'geometry_msgs/msg/PoseStamped', 'geometry_msgs/msg/Twist', 'geometry_msgs/msg/WrenchStamped',
+    'trajectory_msgs/msg/JointTrajectory', 'diagnostic_msgs/msg/DiagnosticArray',
+    'rosgraph_msgs/msg/Clock', 'visualization_msgs/msg/MarkerArray', 'std_msgs/msg/Empty',
+    'std_msgs/msg/String', 'rcl_interfaces/msg/Log', 'rcl_interfaces/msg/ParameterEvent']
 
 
 def _time(ns: int):
@@ -123,7 +137,7 @@ def test_metadata_yaml_is_rosbag2_version_9(tmp_path):
     assert meta['files'][0]['message_count'] == 60
 
 
-def test_schema_is_the_installed_msg_text_with_its_dependencies_once_each():
+def test_schema_is_the_definition_with_its_dependencies_once_each():
     text = message_definition(JOINTS)
     own, *dependencies = text.split(f'\n{SEPARATOR}\n')
     assert own.rstrip().endswith('float64[] effort') and 'std_msgs/Header header' in own
@@ -132,9 +146,21 @@ def test_schema_is_the_installed_msg_text_with_its_dependencies_once_each():
     odometry = message_definition('nav_msgs/msg/Odometry')
     names = [line for line in odometry.splitlines() if line.startswith('MSG: ')]
     assert len(names) == len(set(names)) == 9 and 'MSG: geometry_msgs/Vector3' in names
-    # The hash of the installed type description is the one rosbags computes for Jazzy.
-    assert type_hash(JOINTS) == TS.hash_rihs01(JOINTS)
     assert type_hash('no_such_msgs/msg/Nothing') == ''
+    with pytest.raises(DefinitionNotFoundError, match='no_such_msgs is not installed'):
+        message_definition('no_such_msgs/msg/Nothing')
+
+
+@pytest.mark.parametrize('type_name', SPACEGNC_TYPES)
+def test_rosbags_store_agrees_with_the_installed_interfaces(monkeypatch, type_name):
+    """rosbags' Jazzy store gives what rosbags parses from the installed .msg files (the
+    fallback for a type the store lacks), and the RIHS01 hash of rosidl's type description."""
+    text, rihs01 = message_definition(type_name), type_hash(type_name)
+    empty = get_typestore(Stores.EMPTY)
+    monkeypatch.setattr(msgdefs, 'store', lambda: empty)
+    assert message_definition(type_name) == text and type_hash(type_name) == rihs01
+    described = json.loads(interface_file(type_name, '.json').read_text())['type_hashes']
+    assert rihs01 == next(h['hash_string'] for h in described if h['type_name'] == type_name)
 
 
 @pytest.mark.parametrize('compression', ['lz4', 'none'])

@@ -77,6 +77,10 @@ def test_listed_topics_and_clock_are_recorded_latched_ones_from_the_start(graph,
         '/ep1/servicer/joint_states', '/clock'}
     (offer,) = summary.topic('/ep1/servicer/joint_states').offered_qos_profiles
     assert offer['reliability'] == 'reliable' and offer['durability'] == 'transient_local'
+    # The type hashes (rosbags') are those the graph reports (rosidl's).
+    for topic in summary.topics:
+        (endpoint,) = source.get_publishers_info_by_topic(topic.name)
+        assert topic.type_hash == str(endpoint.topic_type_hash)
     received = [deserialize_message(m.data, JointState) for m in read_messages(bag)
                 if m.topic == '/ep1/servicer/joint_states']
     assert [list(m.position) for m in received] == [[float(i)] for i in range(50)]
