@@ -27,6 +27,7 @@ from episode_bags import info
 from episode_loop.graph import EpisodeGraph
 from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from machine import describe
+from spacegnc_util.ros import topics as T
 
 STAMP = re.compile(r'\[(\d+\.\d+)\] \[plant_sim\]: (lockstep|realtime) start')
 
@@ -46,7 +47,7 @@ def lockstep(duration: float, run_dir: Path, record: bool = False,
     dropped = 0
     if bag is not None:
         counts = {topic.name: topic.count for topic in info(bag).topics}
-        dropped = round(duration / setup.plant.config.dt) + 1 - counts['/servicer/joint_states']
+        dropped = round(duration / setup.plant.config.dt) + 1 - counts[T.JOINT_STATES.resolved()]
     return duration / (finished - started), dropped
 
 

@@ -39,12 +39,10 @@ import numpy as np
 import pinocchio as pin
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped, WrenchStamped
 from machine import describe
-from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     joint_state_msg,
     ns_from_stamp,
@@ -55,9 +53,7 @@ from spacegnc_util.ros.conversions import (
     wrench_msg,
 )
 from spacegnc_util.ros.graph_node import GraphNode
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.stamp_filter import stamp_ns_from_cdr
-from trajectory_msgs.msg import JointTrajectory
 
 DT_NS = 10_000_000                     # 100 Hz
 CLOCK_TICKS, SETPOINT_TICKS = 10, 30
@@ -78,24 +74,23 @@ class Plant(GraphNode):
         self._ticks, self._ring, self._tick = ticks, ring, 0
         self._efforts: dict[str, int] = {}
         self.start = self.end = 0.0
-        self._joints = self.create_publisher(JointState, 'servicer/joint_states', EPISODE_QOS)
-        inputs = [('control/joint_effort', JointState)]
+        self._joints = T.publisher(self, T.JOINT_STATES)
+        inputs = [T.JOINT_EFFORT]
         if not ring:
-            self._clock_out = self.create_publisher(Clock, '/clock', EPISODE_QOS)
-            self._odom = self.create_publisher(Odometry, 'servicer/base/odom', EPISODE_QOS)
-            self._ee = self.create_publisher(PoseStamped, 'servicer/ee/pose', EPISODE_QOS)
-            inputs.append(('control/base_wrench', WrenchStamped))
-            self.create_subscription(DiagnosticArray, 'episode/status', lambda _m: None,
-                                     EPISODE_QOS)
-        for topic, msg_type in inputs:
-            self.create_subscription(msg_type, topic, self._effort_in(topic), EPISODE_QOS)
+            self._clock_out = T.publisher(self, T.CLOCK)
+            self._odom = T.publisher(self, T.BASE_ODOM)
+            self._ee = T.publisher(self, T.EE_POSE)
+            inputs.append(T.BASE_WRENCH)
+            T.subscription(self, T.STATUS, lambda _m: None)
+        for topic in inputs:
+            T.subscription(self, topic, self._effort_in(topic.name))
         self._expected = len(inputs)
         self._timer = self.create_timer(0.05, self._begin)
 
     def _begin(self) -> None:
         subscribers = 1 if self._ring else 2          # the echo; or nav and the monitor
-        if self.count_subscribers('servicer/joint_states') < subscribers or (
-                self.count_publishers('control/joint_effort') == 0):
+        if self.count_subscribers(T.JOINT_STATES.name) < subscribers or (
+                self.count_publishers(T.JOINT_EFFORT.name) == 0):
             return
         self._timer.cancel()
         time.sleep(0.5)                               # the rest of discovery
@@ -130,24 +125,24 @@ class Echo(GraphNode):
 
     def __init__(self) -> None:
         super().__init__('ctc_controller')
-        out = self.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
-        self.create_subscription(
-            JointState, 'servicer/joint_states',
+        out = T.publisher(self, T.JOINT_EFFORT)
+        T.subscription(
+            self, T.JOINT_STATES,
             lambda m: out.publish(joint_state_msg(ns_from_stamp(m.header.stamp), NAMES, [], [],
-                                                  ZEROS)), EPISODE_QOS)
+                                                  ZEROS)))
 
 
 class Target(GraphNode):
     def __init__(self) -> None:
         super().__init__('target_sim')
-        odom = self.create_publisher(Odometry, 'target/odom', EPISODE_QOS)
-        goal = self.create_publisher(PoseStamped, 'target/grasp/pose', EPISODE_QOS)
+        odom = T.publisher(self, T.TARGET_ODOM)
+        goal = T.publisher(self, T.GRASP_POSE)
 
         def on_clock(msg: Clock) -> None:
             ns = ns_from_stamp(msg.clock)
             odom.publish(odometry_msg(ns, 'world', 'target', POSE, np.zeros(6)))
             goal.publish(pose_stamped_msg(ns, 'world', pin.SE3.Identity()))
-        self.create_subscription(Clock, '/clock', on_clock, EPISODE_QOS)
+        T.subscription(self, T.CLOCK, on_clock)
 
 
 class Nav(GraphNode):
@@ -155,11 +150,9 @@ class Nav(GraphNode):
 
     def __init__(self) -> None:
         super().__init__('nav_noise')
-        for topic, msg_type in (('servicer/joint_states', JointState),
-                                ('servicer/base/odom', Odometry), ('target/odom', Odometry),
-                                ('target/grasp/pose', PoseStamped)):
-            out = self.create_publisher(msg_type, 'nav/' + topic, EPISODE_QOS)
-            self.create_subscription(msg_type, topic, out.publish, EPISODE_QOS)
+        for topic in (T.JOINT_STATES, T.BASE_ODOM, T.TARGET_ODOM, T.GRASP_POSE):
+            out = T.publisher(self, T.measured(topic))
+            T.subscription(self, topic, out.publish)
 
 
 class Ctc(GraphNode):
@@ -168,16 +161,10 @@ class Ctc(GraphNode):
     def __init__(self) -> None:
         super().__init__('ctc_controller')
         self._seen: dict[int, int] = {}
-        self._effort = self.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
-        self._wrench = self.create_publisher(WrenchStamped, 'control/base_wrench', EPISODE_QOS)
-        for topic, msg_type in (('nav/servicer/joint_states', JointState),
-                                ('nav/servicer/base/odom', Odometry)):
-            self.create_subscription(msg_type, topic,
-                                     lambda m: self._input(ns_from_stamp(m.header.stamp)),
-                                     EPISODE_QOS)
-        self.create_subscription(JointTrajectory, 'guidance/setpoint',
-                                 lambda m: self._input(ns_from_stamp(m.header.stamp)),
-                                 EPISODE_QOS)
+        self._effort = T.publisher(self, T.JOINT_EFFORT)
+        self._wrench = T.publisher(self, T.BASE_WRENCH)
+        for topic in (T.NAV_JOINT_STATES, T.NAV_BASE_ODOM, T.SETPOINT):
+            T.subscription(self, topic, lambda m: self._input(ns_from_stamp(m.header.stamp)))
 
     def _input(self, ns: int) -> None:
         self._seen[ns] = self._seen.get(ns, 0) + 1
@@ -193,16 +180,14 @@ class Guidance(GraphNode):
 
     def __init__(self) -> None:
         super().__init__('guidance')
-        out = self.create_publisher(JointTrajectory, 'guidance/setpoint', EPISODE_QOS)
+        out = T.publisher(self, T.SETPOINT)
 
         def on_joints(data: bytes) -> None:
             ns = stamp_ns_from_cdr(data)
             if (ns // DT_NS) % SETPOINT_TICKS == 0:
                 out.publish(segment_msg(ns, NAMES, ZEROS, ZEROS, ZEROS))
-        self.create_subscription(JointState, 'nav/servicer/joint_states', on_joints,
-                                 EPISODE_QOS, raw=True)
-        self.create_subscription(Odometry, 'nav/servicer/base/odom', stamp_ns_from_cdr,
-                                 EPISODE_QOS, raw=True)
+        T.subscription(self, T.NAV_JOINT_STATES, on_joints, raw=True)
+        T.subscription(self, T.NAV_BASE_ODOM, stamp_ns_from_cdr, raw=True)
 
 
 class Monitor(GraphNode):
@@ -210,7 +195,7 @@ class Monitor(GraphNode):
 
     def __init__(self) -> None:
         super().__init__('episode_monitor')
-        out = self.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
+        out = T.publisher(self, T.STATUS)
 
         def on_ee(data: bytes) -> None:
             ns = stamp_ns_from_cdr(data)
@@ -218,11 +203,9 @@ class Monitor(GraphNode):
                 status = DiagnosticStatus(name='episode_monitor', message='running',
                                           values=[KeyValue(key='t', value=str(ns / 1e9))])
                 out.publish(DiagnosticArray(status=[status]))
-        self.create_subscription(PoseStamped, 'servicer/ee/pose', on_ee, EPISODE_QOS, raw=True)
-        for topic, msg_type in (('servicer/joint_states', JointState),
-                                ('servicer/base/odom', Odometry),
-                                ('target/grasp/pose', PoseStamped)):
-            self.create_subscription(msg_type, topic, stamp_ns_from_cdr, EPISODE_QOS, raw=True)
+        T.subscription(self, T.EE_POSE, on_ee, raw=True)
+        for topic in (T.JOINT_STATES, T.BASE_ODOM, T.GRASP_POSE):
+            T.subscription(self, topic, stamp_ns_from_cdr, raw=True)
 
 
 ROLES = {'echo': Echo, 'target': Target, 'nav': Nav, 'ctc': Ctc, 'guidance': Guidance,

@@ -28,9 +28,9 @@ from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 
-TOPICS = ((JointState, 'servicer/joint_states'), (Odometry, 'servicer/base/odom'),
-          (Clock, '/clock'))
+TOPICS = (T.JOINT_STATES, T.BASE_ODOM, T.CLOCK)
 
 
 def start_recorder(bag: Path, env: dict[str, str]) -> subprocess.Popen:
@@ -57,7 +57,7 @@ def publish(count: int, rate: float) -> float:
     """Publish ``count`` messages per topic at ``rate`` Hz once matched; the wall seconds."""
     node = rclpy.create_node('benchmark_publisher')
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-    publishers = [node.create_publisher(kind, name, qos) for kind, name in TOPICS]
+    publishers = [node.create_publisher(topic.type, topic.name, qos) for topic in TOPICS]
     deadline = time.monotonic() + 60
     while not all(p.get_subscription_count() for p in publishers):
         if time.monotonic() > deadline:

@@ -1,3 +1,6 @@
+# Generated from the node table (episode_loop/graph_nodes.py): do not edit, run
+#   python -m episode_loop.compose > docker/compose.yaml
+#
 # One service per node of a motion-synchronisation episode, each its own container from the
 # image of docker/Dockerfile, on one DDS domain; the episode file is written once by the
 # `episode` service into a shared volume (one scenario file for every node).
@@ -32,12 +35,13 @@ services:
   episode_monitor:
     <<: *node
     command: ["run", "episode_loop", "episode_monitor", "--ros-args",
-              "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true",
-              "-p", "result_file:=/episode/result.json"]
+              "-p", "episode_file:=/episode/episode.yaml",
+              "-p", "result_file:=/episode/result.json", "-p", "use_sim_time:=true"]
   ctc_controller:
     <<: *node
     command: ["run", "ctc_controller", "ctc_controller", "--ros-args",
-              "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true"]
+              "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true",
+              "-p", "mode:=lockstep"]
   guidance:
     <<: *node
     command: ["run", "drl_guidance", "guidance", "--ros-args",
@@ -53,7 +57,8 @@ services:
   plant_sim:
     <<: *node
     command: ["run", "space_manipulator_dynamics", "plant_sim", "--ros-args",
-              "-p", "episode_file:=/episode/episode.yaml", "-p", "start_delay:=3.0"]
+              "-p", "episode_file:=/episode/episode.yaml", "-p", "mode:=lockstep",
+              "-p", "min_subscribers:=2", "-p", "max_lead:=0.5", "-p", "start_delay:=3.0"]
 
 volumes:
   episode:

@@ -45,8 +45,9 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.model import ServicerModel
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import NS, ns_from_stamp, stamp_from_ns
-from spacegnc_util.ros.qos import EPISODE_QOS
+from spacegnc_util.ros.topics import Topic
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 #: A guidance (0.3 s), singularity-check (0.3 s) and sample (0.1 s) tick far ahead.
@@ -124,28 +125,26 @@ Build = Callable[[str, int, int, tuple[str, ...]], object]
 
 #: (topic, builder, kinds, nodes that must reject each of them). A topic with two subscribers
 #: is rejected by both; the monitor only parses the ticks it judges (not tick 0).
-SUBSCRIBERS: tuple[tuple[str, Build, tuple[str, ...], tuple[str, ...]], ...] = (
-    ('servicer/joint_states', joint_state, ('nan', 'size', 'names'),
+SUBSCRIBERS: tuple[tuple[Topic, Build, tuple[str, ...], tuple[str, ...]], ...] = (
+    (T.JOINT_STATES, joint_state, ('nan', 'size', 'names'),
      ('nav_noise', 'episode_monitor')),
-    ('servicer/joint_states', joint_state, ('stamp',), ('nav_noise',)),
-    ('servicer/base/odom', odometry, ('nan',), ('nav_noise', 'episode_monitor')),
-    ('servicer/base/odom', odometry, ('stamp',), ('nav_noise',)),
-    ('target/odom', odometry, ('nan', 'stamp'), ('nav_noise',)),
-    ('target/grasp/pose', pose, ('nan',), ('nav_noise', 'episode_monitor')),
-    ('target/grasp/pose', pose, ('stamp',), ('nav_noise',)),
-    ('servicer/ee/pose', pose, ('nan',), ('episode_monitor',)),
-    ('nav/servicer/joint_states', joint_state, ('nan', 'size', 'names', 'stamp'),
+    (T.JOINT_STATES, joint_state, ('stamp',), ('nav_noise',)),
+    (T.BASE_ODOM, odometry, ('nan',), ('nav_noise', 'episode_monitor')),
+    (T.BASE_ODOM, odometry, ('stamp',), ('nav_noise',)),
+    (T.TARGET_ODOM, odometry, ('nan', 'stamp'), ('nav_noise',)),
+    (T.GRASP_POSE, pose, ('nan',), ('nav_noise', 'episode_monitor')),
+    (T.GRASP_POSE, pose, ('stamp',), ('nav_noise',)),
+    (T.EE_POSE, pose, ('nan',), ('episode_monitor',)),
+    (T.NAV_JOINT_STATES, joint_state, ('nan', 'size', 'names', 'stamp'),
      ('guidance', 'ctc_controller')),
-    ('nav/servicer/base/odom', odometry, ('nan', 'stamp'), ('guidance', 'ctc_controller')),
-    ('nav/target/odom', odometry, ('nan', 'stamp'), ('guidance',)),
-    ('nav/target/grasp/pose', pose, ('nan', 'stamp'), ('guidance',)),
-    ('guidance/setpoint', segment, ('nan', 'size', 'names', 'stamp'), ('ctc_controller',)),
-    ('control/joint_effort', joint_effort, ('nan', 'size', 'names', 'stamp'), ('plant_sim',)),
-    ('control/base_wrench', wrench, ('nan', 'stamp'), ('plant_sim',)),
+    (T.NAV_BASE_ODOM, odometry, ('nan', 'stamp'), ('guidance', 'ctc_controller')),
+    (T.NAV_TARGET_ODOM, odometry, ('nan', 'stamp'), ('guidance',)),
+    (T.NAV_GRASP_POSE, pose, ('nan', 'stamp'), ('guidance',)),
+    (T.SETPOINT, segment, ('nan', 'size', 'names', 'stamp'), ('ctc_controller',)),
+    (T.JOINT_EFFORT, joint_effort, ('nan', 'size', 'names', 'stamp'), ('plant_sim',)),
+    (T.BASE_WRENCH, wrench, ('nan', 'stamp'), ('plant_sim',)),
 )
-TYPES = {joint_state: JointState, joint_effort: JointState, odometry: Odometry,
-         pose: PoseStamped, wrench: WrenchStamped, segment: JointTrajectory}
-AT_TICK = {'control/joint_effort', 'control/base_wrench'}   # plant_sim: current tick only
+AT_TICK = {T.JOINT_EFFORT.name, T.BASE_WRENCH.name}   # plant_sim: current tick only
 SENDS = 2                                                   # each kind twice: logged once
 
 
@@ -161,7 +160,7 @@ class Case:
         return self.topic in AT_TICK and self.kind != 'stamp'
 
 
-CASES = tuple(Case(topic, build, kind, nodes) for topic, build, kinds, nodes in SUBSCRIBERS
+CASES = tuple(Case(topic.name, build, kind, nodes) for topic, build, kinds, nodes in SUBSCRIBERS
               for kind in kinds)
 
 
@@ -180,14 +179,13 @@ class Injector:
         self.case: Case | None = None
         self.sent = 0
         self._last_sent_tick = -1
-        self.publishers = {topic: self.node.create_publisher(TYPES[build], topic, EPISODE_QOS)
-                           for topic, build, _, _ in SUBSCRIBERS}
-        for topic in ('episode/status',):
-            self.node.create_subscription(DiagnosticArray, topic, self._on_status, EPISODE_QOS)
+        self.publishers = {topic.name: T.publisher(self.node, topic)
+                           for topic, _, _, _ in SUBSCRIBERS}
+        T.subscription(self.node, T.STATUS, self._on_status)
         # The newest tick only: the plant parses efforts stamped with its current tick only.
         newest = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
                             history=HistoryPolicy.KEEP_LAST, depth=1)
-        self.node.create_subscription(Clock, '/clock', self._on_clock, newest)
+        self.node.create_subscription(T.CLOCK.type, T.CLOCK.name, self._on_clock, newest)
 
     def _on_status(self, msg: DiagnosticArray) -> None:
         for status in msg.status:

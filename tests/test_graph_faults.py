@@ -11,9 +11,8 @@ import pytest
 import rclpy
 from episode_loop.graph import EpisodeGraph
 from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
-from rosgraph_msgs.msg import Clock
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import ns_from_stamp
-from spacegnc_util.ros.qos import EPISODE_QOS
 
 
 def wait_for_sim_time(domain_id: int, seconds: float, timeout: float = 120.0) -> None:
@@ -22,8 +21,7 @@ def wait_for_sim_time(domain_id: int, seconds: float, timeout: float = 120.0) ->
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node('fault_injector', context=context)
     now = [0.0]
-    node.create_subscription(Clock, '/clock', lambda m: now.__setitem__(
-        0, ns_from_stamp(m.clock) / 1e9), EPISODE_QOS)
+    T.subscription(node, T.CLOCK, lambda m: now.__setitem__(0, ns_from_stamp(m.clock) / 1e9))
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
     deadline = time.monotonic() + timeout

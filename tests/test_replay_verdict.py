@@ -11,7 +11,7 @@ from episode_loop.graph import EpisodeGraph, executable
 from episode_loop.tasks.motion_sync import episode_setup
 from episodes import near_goal
 from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import ns_from_stamp
 
 
@@ -23,12 +23,12 @@ def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_pa
     summary = info(bag)
     assert summary.complete
     counts = {topic.name: topic.count for topic in summary.topics}
-    for topic in ('/clock', '/servicer/ee/pose', '/servicer/base/odom', '/target/grasp/pose',
-                  '/servicer/markers', '/target/markers', '/episode/status'):
-        assert counts.get(topic, 0) > 0, topic
+    for topic in (T.CLOCK, T.EE_POSE, T.BASE_ODOM, T.GRASP_POSE, T.SERVICER_MARKERS,
+                  T.TARGET_MARKERS, T.STATUS):
+        assert counts.get(topic.resolved(), 0) > 0, topic.name
     # Every tick 0..1200 of the true state is in the bag: nothing was dropped.
-    stamps = {ns_from_stamp(deserialize_message(data, JointState).header.stamp)
-              for _, _, _, data in read_messages(bag, ['/servicer/joint_states'])}
+    stamps = {ns_from_stamp(deserialize_message(data, T.JOINT_STATES.type).header.stamp)
+              for _, _, _, data in read_messages(bag, [T.JOINT_STATES.resolved()])}
     assert stamps == {k * 10_000_000 for k in range(1201)}
 
     # A fresh graph of two processes: the monitor, judging what the replay plays back.

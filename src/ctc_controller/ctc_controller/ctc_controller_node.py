@@ -11,9 +11,9 @@ stamped 0, always comes after tick 0 has been answered).
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_state_arrays,
@@ -28,8 +28,8 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.stamp_join import StampJoin
 from trajectory_msgs.msg import JointTrajectory
 
 from .core.ctc import ComputedTorqueController, ControllerSetup
@@ -40,6 +40,7 @@ PARAMS = (
     Param('mode', 'lockstep', 'lockstep: wait for every input of a tick; realtime: serve the '
           'newest state with the newest set-point', choices=('lockstep', 'realtime')),
 )
+STATES = ('joints', 'odom')       # the navigation states of a tick
 
 
 class CtcControllerNode(GraphNode):
@@ -59,17 +60,14 @@ class CtcControllerNode(GraphNode):
         self._setpoint_ns = round(setup.setpoint_period * 1e9)
         self._realtime = params['mode'] == 'realtime'
         self._next_ns = 0                         # the tick whose efforts come next
-        self._joints: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._odom: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._segments: dict[int, JointSegment] = {}
+        self._join = StampJoin((*STATES, 'segment'))   # realtime: the states only
+        self._segments: dict[int, JointSegment] = {}   # realtime: segments not started yet
         self._rejections = Rejections(self)
-        self._effort = self.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
-        self._wrench = self.create_publisher(WrenchStamped, 'control/base_wrench', EPISODE_QOS)
-        self.create_subscription(JointState, 'nav/servicer/joint_states', self._on_joints,
-                                 EPISODE_QOS)
-        self.create_subscription(Odometry, 'nav/servicer/base/odom', self._on_odom, EPISODE_QOS)
-        self.create_subscription(JointTrajectory, 'guidance/setpoint', self._on_setpoint,
-                                 EPISODE_QOS)
+        self._effort = T.publisher(self, T.JOINT_EFFORT)
+        self._wrench = T.publisher(self, T.BASE_WRENCH)
+        T.subscription(self, T.NAV_JOINT_STATES, self._on_joints)
+        T.subscription(self, T.NAV_BASE_ODOM, self._on_odom)
+        T.subscription(self, T.SETPOINT, self._on_setpoint)
 
     def _fresh(self, ns: int, topic: str) -> int:
         if ns < self._next_ns:
@@ -78,78 +76,94 @@ class CtcControllerNode(GraphNode):
         return ns
 
     def _on_joints(self, msg: JointState) -> None:
+        topic = T.NAV_JOINT_STATES.name
         try:
-            ns = self._fresh(ns_from_stamp(msg.header.stamp), 'nav/servicer/joint_states')
-            self._joints[ns] = joint_state_arrays(msg, self._names, 'nav/servicer/joint_states')
+            ns = self._fresh(ns_from_stamp(msg.header.stamp), topic)
+            joints = joint_state_arrays(msg, self._names, topic)
         except MessageRejected as error:
-            self._rejections.reject('nav/servicer/joint_states', error)
+            self._rejections.reject(topic, error)
             return
-        self._run()
+        self._keep('joints', ns, joints)
 
     def _on_odom(self, msg: Odometry) -> None:
+        topic = T.NAV_BASE_ODOM.name
         try:
-            ns = self._fresh(ns_from_stamp(msg.header.stamp), 'nav/servicer/base/odom')
-            self._odom[ns] = odometry_arrays(msg, 'nav/servicer/base/odom')
+            ns = self._fresh(ns_from_stamp(msg.header.stamp), topic)
+            odom = odometry_arrays(msg, topic)
         except MessageRejected as error:
-            self._rejections.reject('nav/servicer/base/odom', error)
+            self._rejections.reject(topic, error)
             return
-        self._run()
+        self._keep('odom', ns, odom)
 
     def _newest_segment(self, t0_ns: int) -> None:
         """Realtime: a segment is taken while no newer one is in use or waiting."""
         latest = max(self._segments, default=self._segment_ns)
         if t0_ns <= latest:
-            raise MessageRejected('stamp', f'guidance/setpoint: stamp {t0_ns} ns is not newer '
+            raise MessageRejected('stamp', f'{T.SETPOINT.name}: stamp {t0_ns} ns is not newer '
                                   f'than the segment of {latest} ns')
 
     def _on_setpoint(self, msg: JointTrajectory) -> None:
+        topic = T.SETPOINT.name
         try:
-            t0_ns, q, qd, qdd = segment_arrays(msg, self._names, 'guidance/setpoint')
+            t0_ns, q, qd, qdd = segment_arrays(msg, self._names, topic)
             if self._realtime:
                 self._newest_segment(t0_ns)
             else:
-                self._fresh(t0_ns, 'guidance/setpoint')
-            self._segments[t0_ns] = JointSegment(seconds_from_ns(t0_ns), q, qd, qdd)
+                self._fresh(t0_ns, topic)
+            segment = JointSegment(seconds_from_ns(t0_ns), q, qd, qdd)
         except MessageRejected as error:
-            self._rejections.reject('guidance/setpoint', error)
+            self._rejections.reject(topic, error)
             return
-        self._run()
+        if self._realtime:          # served from the first tick at or after its start
+            self._segments[t0_ns] = segment
+        else:
+            self._keep('segment', t0_ns, segment)
 
-    def _run(self) -> None:
-        """Compute every tick whose inputs are complete: in order (lockstep) or the newest."""
+    def _keep(self, name: str, ns: int, value: object) -> None:
+        self._join.put(name, ns, value)
+        if self._realtime:
+            self._serve_newest(ns)
+        else:
+            self._serve_in_order()
+
+    def _serve_in_order(self) -> None:
+        """Lockstep: every tick from the next on whose states (and, at a set-point period, the
+        segment starting there) are in."""
         while True:
-            if self._realtime:
-                complete = sorted(set(self._joints) & set(self._odom))
-                if not complete:
-                    return
-                ns = complete[-1]
-                for old in [k for k in self._joints if k < ns]:
-                    del self._joints[old]
-                for old in [k for k in self._odom if k < ns]:
-                    del self._odom[old]
-                started = [t0 for t0 in self._segments if t0 <= ns]
-                if started:
-                    self._segment_ns = max(started)
-                    self._segment = self._segments[self._segment_ns]
-                    for t0 in started:
-                        del self._segments[t0]
-            else:
-                ns = self._next_ns
-                needs_segment = ns % self._setpoint_ns == 0
-                if ns not in self._joints or ns not in self._odom or (
-                        needs_segment and ns not in self._segments):
-                    return
-                if needs_segment:
-                    self._segment = self._segments.pop(ns)
-            (q_arm, v_arm), (xyzquat, twist) = self._joints.pop(ns), self._odom.pop(ns)
-            t = seconds_from_ns(ns)
-            efforts = self._controller.compute(
-                np.concatenate((xyzquat, q_arm)), np.concatenate((twist, v_arm)),
-                self._base_reference.at(t), self._segment.at(t))
-            self._effort.publish(joint_state_msg(ns, self._names, [], [],
-                                                 efforts.joint_torque))
-            self._wrench.publish(wrench_msg(ns, 'base', efforts.base_wrench))
-            self._next_ns = ns + self._tick_ns
+            ns = self._next_ns
+            needs_segment = ns % self._setpoint_ns == 0
+            inputs = self._join.take(ns, (*STATES, 'segment') if needs_segment else STATES)
+            if inputs is None:
+                return
+            if needs_segment:
+                self._segment = inputs[2]
+            self._compute(ns, *inputs[:2])
+
+    def _serve_newest(self, ns: int) -> None:
+        """Realtime: tick ``ns`` once its states are in (older incomplete ones are skipped),
+        with the newest segment that has started by then."""
+        states = self._join.take(ns, STATES)
+        if states is None:
+            return
+        self._join.drop_before(ns)
+        started = [t0 for t0 in self._segments if t0 <= ns]
+        if started:
+            self._segment_ns = max(started)
+            self._segment = self._segments[self._segment_ns]
+            for t0 in started:
+                del self._segments[t0]
+        self._compute(ns, *states)
+
+    def _compute(self, ns: int, joints: tuple[np.ndarray, np.ndarray],
+                 odom: tuple[np.ndarray, np.ndarray]) -> None:
+        (q_arm, v_arm), (xyzquat, twist) = joints, odom
+        t = seconds_from_ns(ns)
+        efforts = self._controller.compute(
+            np.concatenate((xyzquat, q_arm)), np.concatenate((twist, v_arm)),
+            self._base_reference.at(t), self._segment.at(t))
+        self._effort.publish(joint_state_msg(ns, self._names, [], [], efforts.joint_torque))
+        self._wrench.publish(wrench_msg(ns, 'base', efforts.base_wrench))
+        self._next_ns = ns + self._tick_ns
 
 
 def main(args: list[str] | None = None) -> None:

@@ -16,9 +16,7 @@ import pinocchio as pin
 from episode_loop.core.episode_setup import GuidanceSetup
 from episode_loop.core.nav_state import NavState
 from episode_loop.core.rates import RateIntegrator
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_state_arrays,
@@ -31,11 +29,10 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
+from spacegnc_util.ros.stamp_join import StampJoin
 from target_sim.core.setup import goal_twist
-from trajectory_msgs.msg import JointTrajectory
 
 from .core.selection import build_guidance, select_guidance
 
@@ -62,51 +59,40 @@ class GuidanceNode(GraphNode):
         self._rates = RateIntegrator(setup.arm_q0, setup.period)
         self._period_ns = round(setup.period * 1e9)
         self._next_ns = 0
-        self._inputs: dict[str, dict[int, object]] = {
-            'joints': {}, 'base': {}, 'target': {}, 'goal': {}}
+        self._join = StampJoin(('joints', 'base', 'target', 'goal'))
         self._rejections = Rejections(self)
-        self._setpoint = self.create_publisher(JointTrajectory, 'guidance/setpoint', EPISODE_QOS)
-        for key, msg_type, topic, parse in (
-                ('joints', JointState, 'nav/servicer/joint_states',
-                 lambda m: joint_state_arrays(m, self._names, 'nav/servicer/joint_states')),
-                ('base', Odometry, 'nav/servicer/base/odom',
-                 lambda m: odometry_arrays(m, 'nav/servicer/base/odom')),
-                ('target', Odometry, 'nav/target/odom',
-                 lambda m: odometry_arrays(m, 'nav/target/odom')),
-                ('goal', PoseStamped, 'nav/target/grasp/pose',
-                 lambda m: se3_from_pose(m.pose, 'nav/target/grasp/pose'))):
-            subscribe_by_stamp(self, msg_type, topic, EPISODE_QOS, self._is_guidance_tick,
-                               partial(self._keep, key, topic, parse))
+        self._setpoint = T.publisher(self, T.SETPOINT)
+        for key, topic, parse in (
+                ('joints', T.NAV_JOINT_STATES,
+                 lambda m, name: joint_state_arrays(m, self._names, name)),
+                ('base', T.NAV_BASE_ODOM, odometry_arrays),
+                ('target', T.NAV_TARGET_ODOM, odometry_arrays),
+                ('goal', T.NAV_GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name))):
+            subscribe_by_stamp(self, topic, self._is_guidance_tick,
+                               partial(self._keep, key, topic.name, parse))
 
     def _is_guidance_tick(self, ns: int) -> bool:
         return ns % self._period_ns == 0
 
     def _keep(self, key: str, topic: str, parse, msg: object, ns: int) -> None:
-        """Store the parsed input of a guidance tick (the ticks in between never get here)."""
+        """Store the parsed input of a guidance tick (the ticks in between never get here);
+        serve the tick once all four are in. Older incomplete ticks (lost in realtime) are
+        dropped."""
         try:
             if ns < self._next_ns:
                 raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is older than the '
                                       f'next guidance tick {self._next_ns} ns')
-            self._inputs[key][ns] = parse(msg)
+            value = parse(msg, topic)
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
-        self._run()
+        inputs = self._join.add(key, ns, value)
+        if inputs is not None:
+            self._join.drop_before(ns)
+            self._serve(ns, *inputs)
 
-    def _run(self) -> None:
-        """Serve the oldest guidance tick whose inputs are all in; older incomplete ones (lost
-        in realtime) are dropped."""
-        complete = set.intersection(*(set(stored) for stored in self._inputs.values()))
-        if not complete:
-            return
-        ns = min(complete)
-        for stored in self._inputs.values():
-            for old in [k for k in stored if k < ns]:
-                del stored[old]
-        (q_arm, v_arm), (base_pose, base_twist) = (self._inputs['joints'].pop(ns),
-                                                   self._inputs['base'].pop(ns))
-        target_pose, target_twist = self._inputs['target'].pop(ns)
-        goal = self._inputs['goal'].pop(ns)
+    def _serve(self, ns: int, joints: tuple, base: tuple, target: tuple, goal: pin.SE3) -> None:
+        (q_arm, v_arm), (base_pose, base_twist), (target_pose, target_twist) = joints, base, target
         t = seconds_from_ns(ns)
         nav = NavState(t, np.concatenate((base_pose, q_arm)), np.concatenate((base_twist, v_arm)),
                        goal, goal_twist(pin.XYZQUATToSE3(target_pose), target_twist, goal))

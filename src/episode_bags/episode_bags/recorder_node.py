@@ -27,6 +27,7 @@ from rclpy.topic_endpoint_info import TopicEndpointInfo
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.topics import CLOCK
 
 from . import BagWriter
 from .ros import message_class, qos_to_dict, recording_qos
@@ -63,8 +64,8 @@ class RecorderNode(GraphNode):
         if not params['output']:
             raise ValueError('output: the bag directory is required (-p output:=DIR)')
         topics = {self.resolve_topic_name(t) for t in params['topics']}
-        self._wanted = topics | {'/clock'} if topics else None
-        self._exclude = {self.resolve_topic_name(t) for t in params['exclude']} - {'/clock'}
+        self._wanted = topics | {CLOCK.name} if topics else None
+        self._exclude = {self.resolve_topic_name(t) for t in params['exclude']} - {CLOCK.name}
         self._writer = BagWriter(params['output'], chunk_size=params['chunk_size'],
                                  compression=params['compression'])
         self._recording: dict[str, object] = {}

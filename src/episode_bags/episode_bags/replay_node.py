@@ -27,6 +27,7 @@ from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.params import Param, declare
+from spacegnc_util.ros.topics import CLOCK
 
 from . import info, read_messages
 from .ros import message_class, replay_qos
@@ -62,7 +63,7 @@ class ReplayNode(GraphNode):
         self._info = info(self._bag)
         self._outputs: dict[str, Publisher] = {}
         for topic in self._info.topics:
-            if topic.name == '/clock' and not params['publish_clock']:
+            if topic.name == CLOCK.name and not params['publish_clock']:
                 continue
             try:
                 msg_type = message_class(topic.type)
@@ -72,8 +73,8 @@ class ReplayNode(GraphNode):
             self._outputs[topic.name] = self.create_publisher(
                 msg_type, topic.name, replay_qos(topic.offered_qos_profiles))
         self._clock_out = None
-        if params['publish_clock'] and '/clock' not in self._outputs:
-            self._clock_out = self.create_publisher(Clock, '/clock', replay_qos(()))
+        if params['publish_clock'] and CLOCK.name not in self._outputs:
+            self._clock_out = self.create_publisher(CLOCK.type, CLOCK.name, replay_qos(()))
         self.played = 0
 
     def play(self) -> None:

@@ -18,11 +18,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
 from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
-from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.model import ServicerModel
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_state_arrays,
@@ -34,10 +32,9 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import ALIVE_QOS, EPISODE_QOS
 from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
-from std_msgs.msg import Empty
+from spacegnc_util.ros.stamp_join import StampJoin
 
 from .core.episode_setup import MonitorSetup
 from .core.verdict import Verdict, evaluate
@@ -67,31 +64,27 @@ class EpisodeMonitorNode(GraphNode):
         self._end_ns = round(setup.duration * 1e9)
         self._next_sample = self._sample_ns
         self._next_check = 0
-        self._stored: dict[str, dict[int, object]] = {'ee': {}, 'base': {}, 'joints': {},
-                                                      'goal': {}}
+        self._join = StampJoin(('ee', 'base', 'joints', 'goal'))
         self._series: list[tuple[float, float, float, float]] = []
         self._inside: list[bool] = []
         self._min_sv = math.inf
         self._verdict: Verdict | None = None
         self._rejections = Rejections(self)
-        self._status = self.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
+        self._status = T.publisher(self, T.STATUS)
         for name in params['watch_nodes']:
-            self.create_subscription(
-                Empty, f'episode/alive/{name}', lambda _msg: None, ALIVE_QOS,
+            T.subscription(
+                self, T.alive(name), lambda _msg: None,
                 event_callbacks=SubscriptionEventCallbacks(
                     liveliness=lambda info, name=name: self._on_liveliness(name, info),
                     use_default_callbacks=False))
-        for key, msg_type, topic, parse in (
-                ('ee', PoseStamped, 'servicer/ee/pose',
-                 lambda m: se3_from_pose(m.pose, 'servicer/ee/pose')),
-                ('base', Odometry, 'servicer/base/odom',
-                 lambda m: odometry_arrays(m, 'servicer/base/odom')[0]),
-                ('joints', JointState, 'servicer/joint_states',
-                 lambda m: joint_state_arrays(m, self._names, 'servicer/joint_states')[0]),
-                ('goal', PoseStamped, 'target/grasp/pose',
-                 lambda m: se3_from_pose(m.pose, 'target/grasp/pose'))):
-            subscribe_by_stamp(self, msg_type, topic, EPISODE_QOS, partial(self._wanted, key),
-                               partial(self._keep, key, topic, parse))
+        for key, topic, parse in (
+                ('ee', T.EE_POSE, lambda m, name: se3_from_pose(m.pose, name)),
+                ('base', T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0]),
+                ('joints', T.JOINT_STATES,
+                 lambda m, name: joint_state_arrays(m, self._names, name)[0]),
+                ('goal', T.GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name))):
+            subscribe_by_stamp(self, topic, partial(self._wanted, key),
+                               partial(self._keep, key, topic.name, parse))
 
     # --- inputs: keep only the ticks that are judged ---------------------------------------
     def _wanted(self, key: str, ns: int) -> bool:
@@ -104,10 +97,11 @@ class EpisodeMonitorNode(GraphNode):
 
     def _keep(self, key: str, topic: str, parse, msg: object, ns: int) -> None:
         try:
-            self._stored[key][ns] = parse(msg)
+            value = parse(msg, topic)
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
+        self._join.put(key, ns, value)
         self._run()
 
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
@@ -118,21 +112,21 @@ class EpisodeMonitorNode(GraphNode):
 
     # --- judging, tick by tick in time order -----------------------------------------------
     def _run(self) -> None:
-        stored = self._stored
         while self._verdict is None:
             ns = min(self._next_sample, self._next_check)
             is_sample, is_check = ns == self._next_sample, ns == self._next_check
-            if is_sample and not all(ns in stored[k] for k in ('ee', 'base', 'goal')):
+            names = ('base', *(('ee', 'goal') if is_sample else ()),
+                     *(('joints',) if is_check else ()))
+            inputs = self._join.take(ns, names)
+            if inputs is None:
                 return
-            if is_check and not all(ns in stored[k] for k in ('joints', 'base')):
-                return
-            base = stored['base'].pop(ns)
+            got = dict(zip(names, inputs, strict=True))
             if is_sample:
-                self._sample(ns, base, stored['ee'].pop(ns), stored['goal'].pop(ns))
+                self._sample(ns, got['base'], got['ee'], got['goal'])
                 self._next_sample += self._sample_ns
             singular = False
             if is_check:
-                q = np.concatenate((base, stored['joints'].pop(ns)))
+                q = np.concatenate((got['base'], got['joints']))
                 sigma = float(self._servicer.gjm_singular_values(q)[-1])
                 self._min_sv = min(self._min_sv, sigma)
                 singular = sigma < self._setup.min_singular_value

@@ -30,16 +30,14 @@ import yaml
 from spacegnc_util.core.dataclass_io import to_dict
 
 from episode_loop.core.episode_setup import EpisodeSetup
+from episode_loop.graph_nodes import EPISODE_GRAPH, NodeSpec, ParamValue, run_arguments
 
-#: (package, executable) of the episode's nodes, in start order.
-EPISODE_NODES = (
-    ('episode_loop', 'episode_monitor'),
-    ('ctc_controller', 'ctc_controller'),
-    ('drl_guidance', 'guidance'),
-    ('navigation', 'nav_noise'),
-    ('target_sim', 'target_sim'),
-    ('space_manipulator_dynamics', 'plant_sim'),
-)
+#: (package, executable) of the episode's nodes (the recorder aside), in start order.
+EPISODE_NODES = tuple((node.package, node.executable) for node in EPISODE_GRAPH
+                      if not node.recording)
+
+#: What starts one node: (label, package, executable, ``--ros-args`` arguments).
+Command = tuple[str, str, str, list[str]]
 
 
 def executable(package: str, name: str) -> Path:
@@ -103,7 +101,9 @@ class GraphResult:
 
 @dataclass
 class EpisodeGraph:
-    """Starts, watches and stops the node processes of one episode."""
+    """Starts, watches and stops the node processes of one episode: the nodes of
+    :attr:`nodes` (:mod:`episode_loop.graph_nodes`), then ``extra_nodes``; ``node_params``
+    adds ``name:=value`` parameters to the node of that name."""
 
     setup: EpisodeSetup
     run_dir: Path
@@ -116,6 +116,8 @@ class EpisodeGraph:
     rt_priority: int = 0
     _processes: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
 
+    #: The node table this graph starts from.
+    nodes: ClassVar[tuple[NodeSpec, ...]] = EPISODE_GRAPH
     #: The nodes (process labels) on the tick's critical path.
     control_loop: ClassVar[tuple[str, ...]] = ('plant_sim', 'nav_noise', 'ctc_controller')
 
@@ -130,32 +132,31 @@ class EpisodeGraph:
         result_file.unlink(missing_ok=True)
         start = time.monotonic()
         try:
-            if self.record is not None:       # first: it must see every message of tick 0
-                self._start('episode_bags', 'recorder', ['-p', f'output:={self.record}',
-                                                        '-p', 'use_sim_time:=true'])
-            for package, name in EPISODE_NODES:
-                args = ['-p', f'episode_file:={episode_file}']
-                if name == 'episode_monitor':
-                    args += ['-p', f'result_file:={result_file}']
-                if name != 'plant_sim':           # the plant is the clock
-                    args += ['-p', 'use_sim_time:=true']
-                if name in ('plant_sim', 'ctc_controller'):
-                    args += ['-p', f'mode:={self.mode}']
-                if name == 'plant_sim':           # nav_noise, the monitor (and the recorder)
-                    args += ['-p', f'min_subscribers:={2 + (self.record is not None)}',
-                             '-p', 'max_lead:=0.5']
-                    if self.record is not None:
-                        args += ['-p', 'recorder:=recorder']
-                for assignment in self.node_params.get(name, ()):
-                    args += ['-p', assignment]
-                self._start(package, name, args)
-            for package, name, args in self.extra_nodes:
-                self._start(package, name, list(args))
+            for label, package, name, args in self.commands(episode_file, result_file):
+                self._start(package, name, args, label)
             cause = self._wait(result_file, start + timeout)
         finally:
             self.stop()
         result = json.loads(result_file.read_text()) if result_file.is_file() else None
         return GraphResult(result, cause, self._logs(), time.monotonic() - start)
+
+    def arguments(self, episode_file: Path, result_file: Path) -> dict[str, ParamValue]:
+        """The run's values of the table's arguments (:data:`~.graph_nodes.ARGUMENTS`)."""
+        return run_arguments(str(episode_file), str(result_file), self.mode,
+                             '' if self.record is None else str(self.record))
+
+    def commands(self, episode_file: Path, result_file: Path) -> list[Command]:
+        """What :meth:`run` starts, in order, for these episode and result files."""
+        args = self.arguments(episode_file, result_file)
+        commands = []
+        for node in self.nodes:
+            if node.runs(args):
+                ros_args = node.ros_args(args)
+                for assignment in self.node_params.get(node.node_name, ()):
+                    ros_args += ['-p', assignment]
+                commands.append((node.node_name, node.package, node.executable, ros_args))
+        commands += [(name, package, name, list(args)) for package, name, args in self.extra_nodes]
+        return commands
 
     def _start(self, package: str, name: str, args: list[str], label: str = '') -> None:
         """Start executable ``name`` of ``package``; ``label`` (default ``name``) names its

@@ -5,50 +5,38 @@ The episode file comes from spacegnc (one scenario file for every node):
     spacegnc launch motion_sync --seed 0 --write-only --out run
     ros2 launch episode_loop motion_sync.launch.py episode_file:=$PWD/run/episode.yaml
 
-Same nodes, parameters and topics as ``spacegnc launch``; ``record:=DIR`` adds the recorder.
+The nodes, parameters and remappings are ``spacegnc launch``'s: both are built from the node
+table ``episode_loop.graph_nodes.EPISODE_GRAPH``. ``record:=DIR`` adds the recorder.
 """
 
+from episode_loop.graph_nodes import ARGUMENTS, EPISODE_GRAPH, Arg, IfRecording
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node
 
-NODES = (
-    ('space_manipulator_dynamics', 'plant_sim'),
-    ('target_sim', 'target_sim'),
-    ('navigation', 'nav_noise'),
-    ('drl_guidance', 'guidance'),
-    ('ctc_controller', 'ctc_controller'),
-    ('episode_loop', 'episode_monitor'),
-)
+
+def _value(value, record):
+    """A parameter of the table as the launch file gives it: an argument by substitution."""
+    if isinstance(value, Arg):
+        return LaunchConfiguration(value.name)
+    if isinstance(value, IfRecording):
+        return PythonExpression([f"{value.yes!r} if '", record, f"' else {value.no!r}"])
+    return value
 
 
 def generate_launch_description() -> LaunchDescription:
-    episode_file = LaunchConfiguration('episode_file')
-    mode = LaunchConfiguration('mode')
     record = LaunchConfiguration('record')
-    nodes = []
-    for package, name in NODES:
-        parameters = {'episode_file': episode_file, 'use_sim_time': name != 'plant_sim'}
-        if name in ('plant_sim', 'ctc_controller'):
-            parameters['mode'] = mode
-        if name == 'plant_sim':         # tick 0 waits for the recorder, when there is one
-            parameters['recorder'] = PythonExpression(["'recorder' if '", record, "' else ''"])
-        if name == 'episode_monitor':
-            parameters['result_file'] = LaunchConfiguration('result_file')
-        nodes.append(Node(package=package, executable=name, name=name, output='screen',
-                          parameters=[parameters]))
-    nodes.append(Node(package='episode_bags', executable='recorder', name='recorder',
-                      parameters=[{'output': record, 'use_sim_time': True}],
-                      condition=IfCondition(PythonExpression(["'", record, "' != ''"]))))
-    return LaunchDescription([
-        DeclareLaunchArgument('episode_file', description='episode YAML written by spacegnc'),
-        DeclareLaunchArgument('mode', default_value='lockstep',
-                              description='lockstep or realtime'),
-        DeclareLaunchArgument('result_file', default_value='',
-                              description='where the monitor writes the verdict'),
-        DeclareLaunchArgument('record', default_value='',
-                              description='rosbag2 directory to record to ("" = none)'),
-        *nodes,
-    ])
+    recording = IfCondition(PythonExpression(["'", record, "' != ''"]))
+    nodes = [
+        Node(package=node.package, executable=node.executable, name=node.node_name,
+             output='screen', remappings=list(node.remappings),
+             parameters=[{name: _value(value, record) for name, value in node.parameters}],
+             **({'condition': recording} if node.recording else {}))
+        for node in EPISODE_GRAPH]
+    arguments = [
+        DeclareLaunchArgument(name, description=description,
+                              **({} if default is None else {'default_value': default}))
+        for name, (default, description) in ARGUMENTS.items()]
+    return LaunchDescription([*arguments, *nodes])

@@ -18,13 +18,15 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.stamp_join import StampJoin
+from spacegnc_util.ros.topics import publisher, subscription
 
 from .core.comm import LINKS, CommLink
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode
-from .ros.messages import heard_topic, planar_arrays, planar_msg, state_topic
+from .ros import topics as T
+from .ros.messages import planar_arrays, planar_msg
 
 PARAMS = (Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),)
 NS = 1_000_000_000
@@ -41,17 +43,16 @@ class CommLinkNode(GraphNode):
         task = episode.task
         self._link = CommLink(episode.comm, 1, task.dt)
         self._period_ns = round(task.period * NS)
-        self._pending: dict[int, dict[int, tuple[torch.Tensor, torch.Tensor]]] = {}
+        self._join = StampJoin(range(N_AGENTS))      # chaser -> (position, velocity)
         self._last_ns = -1
         self._rejections = Rejections(self)
-        self._heard = {link: self.create_publisher(Odometry, heard_topic(*link), EPISODE_QOS)
-                       for link in LINKS}
-        for i in range(N_AGENTS):
-            self.create_subscription(Odometry, state_topic(i),
-                                     lambda msg, i=i: self._on_state(i, msg), EPISODE_QOS)
+        self._heard = {link: publisher(self, T.heard(*link)) for link in LINKS}
+        self._states = [T.chaser_state(i) for i in range(N_AGENTS)]
+        for i, topic in enumerate(self._states):
+            subscription(self, topic, lambda msg, i=i: self._on_state(i, msg))
 
     def _on_state(self, i: int, msg: Odometry) -> None:
-        topic = state_topic(i)
+        topic = self._states[i].name
         try:
             position, velocity, _, _ = planar_arrays(msg, topic)
             ns = ns_from_stamp(msg.header.stamp)
@@ -61,13 +62,11 @@ class CommLinkNode(GraphNode):
         except MessageRejected as exc:
             self._rejections.reject(topic, exc)
             return
-        sample = self._pending.setdefault(ns, {})
-        sample[i] = (torch.from_numpy(position), torch.from_numpy(velocity))
-        if len(sample) == N_AGENTS:
-            del self._pending[ns]
+        sample = self._join.add(i, ns, (torch.from_numpy(position), torch.from_numpy(velocity)))
+        if sample is not None:
             self._last_ns = ns
-            self._link.push(torch.stack([sample[j][0] for j in range(N_AGENTS)])[None],
-                            torch.stack([sample[j][1] for j in range(N_AGENTS)])[None])
+            self._link.push(torch.stack([p for p, _ in sample])[None],
+                            torch.stack([v for _, v in sample])[None])
             if ns % self._period_ns == 0:
                 self._transmit(ns)
 

@@ -22,8 +22,9 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.stamp_join import StampJoin
+from spacegnc_util.ros.topics import publisher, subscription
 
 from .campaign import shipped_policy
 from .core.config import N_AGENTS
@@ -34,14 +35,8 @@ from .core.lqr import LqrController
 from .core.observation import build_observation
 from .core.policy import act, load_actor
 from .core.shield import Shield
-from .ros.messages import (
-    TARGET,
-    command_msg,
-    command_topic,
-    heard_topic,
-    planar_arrays,
-    state_topic,
-)
+from .ros import topics as T
+from .ros.messages import command_msg, planar_arrays
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
@@ -73,18 +68,14 @@ class DockingGuidanceNode(GraphNode):
         self._period_ns = round(task.period * NS)
         self._steps = task.steps
         self._listen = HeardFilter(episode.comm, task) if episode.heard_filter else None
-        self._inputs: dict[int, dict[str, tuple]] = {}
         self._rejections = Rejections(self)
-        self._command = self.create_publisher(type(command_msg(0, (0, 0, 0))), command_topic(i),
-                                              EPISODE_QOS)
-        topics = {'own': state_topic(i), 'target': TARGET}
-        topics.update({f'heard_{j}': heard_topic(i, j) for j in range(N_AGENTS) if j != i})
-        for key, topic in topics.items():
-            self.create_subscription(Odometry, topic,
-                                     lambda msg, key=key, topic=topic: self._on_input(key, topic,
-                                                                                     msg),
-                                     EPISODE_QOS)
-        self._needed = len(topics)
+        self._command = publisher(self, T.command(i))
+        inputs = {'own': T.chaser_state(i), 'target': T.TARGET}
+        inputs.update({f'heard_{j}': T.heard(i, j) for j in range(N_AGENTS) if j != i})
+        self._join = StampJoin(inputs)
+        for key, topic in inputs.items():
+            subscription(self, topic, lambda msg, key=key, topic=topic.name: self._on_input(
+                key, topic, msg))
 
     def _on_input(self, key: str, topic: str, msg: Odometry) -> None:
         ns = ns_from_stamp(msg.header.stamp)
@@ -95,11 +86,9 @@ class DockingGuidanceNode(GraphNode):
         except MessageRejected as exc:
             self._rejections.reject(topic, exc)
             return
-        inputs = self._inputs.setdefault(ns, {})
-        inputs[key] = values
-        if len(inputs) == self._needed:
-            del self._inputs[ns]
-            self._act(ns, inputs)
+        inputs = self._join.add(key, ns, values)
+        if inputs is not None:
+            self._act(ns, dict(zip(self._join.names, inputs, strict=True)))
 
     def _act(self, ns: int, inputs: dict[str, tuple]) -> None:
         k = ns // self._period_ns

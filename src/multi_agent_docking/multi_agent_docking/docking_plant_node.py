@@ -26,15 +26,16 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.recorder_gate import recorder_listens
 from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.topics import publisher, subscription
 
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode
 from .core.eval_sim import EvalPlant
 from .core.evaluation import outcome_rows
-from .ros.messages import TARGET, command_array, command_topic, planar_msg, state_topic
+from .ros import topics as T
+from .ros.messages import command_array, planar_msg
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
@@ -65,22 +66,19 @@ class DockingPlantNode(GraphNode):
                                 on_substep=self._on_substep)
         self._limits = torch.tensor((task.max_force, task.max_force, task.max_torque),
                                     dtype=torch.float64)
-        self._states = [self.create_publisher(type(planar_msg(0, (0, 0), (0, 0))),
-                                              state_topic(i), EPISODE_QOS)
-                        for i in range(N_AGENTS)]
-        self._target = self.create_publisher(type(planar_msg(0, (0, 0), (0, 0))), TARGET,
-                                             EPISODE_QOS)
-        self._clock_pub = self.create_publisher(Clock, '/clock', EPISODE_QOS)
+        self._states = [publisher(self, T.chaser_state(i)) for i in range(N_AGENTS)]
+        self._target = publisher(self, T.TARGET)
+        self._clock_pub = publisher(self, T.CLOCK)
         self._rejections = Rejections(self)
         self._commands: dict[int, torch.Tensor] = {}
-        for i in range(N_AGENTS):
-            self.create_subscription(WrenchStamped, command_topic(i),
-                                     lambda msg, i=i: self._on_command(i, msg), EPISODE_QOS)
+        self._command_topics = [T.command(i) for i in range(N_AGENTS)]
+        for i, topic in enumerate(self._command_topics):
+            subscription(self, topic, lambda msg, i=i: self._on_command(i, msg))
         self._start_timer = self.create_timer(0.2, self._on_start)
 
     def _on_start(self) -> None:
-        if sum(self.count_publishers(command_topic(i)) for i in range(N_AGENTS)
-               ) < self._min_publishers or not recorder_listens(self, self._recorder):
+        publishers = sum(self.count_publishers(topic.name) for topic in self._command_topics)
+        if publishers < self._min_publishers or not recorder_listens(self, self._recorder):
             return
         self._start_timer.cancel()
         self._publish_states()
@@ -106,7 +104,7 @@ class DockingPlantNode(GraphNode):
     def _on_command(self, i: int, msg: WrenchStamped) -> None:
         if self._plant.finished:
             return
-        topic = command_topic(i)
+        topic = self._command_topics[i].name
         try:
             force = torch.from_numpy(command_array(msg, topic))
             expected = self._plant.k * self._plant.task.substeps * self._dt_ns

@@ -20,6 +20,7 @@ from geometry_msgs.msg import Pose, PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rclpy.publisher import Publisher
 from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_effort_arrays,
@@ -32,7 +33,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 
 from .core.measurement import NavigationSetup, load_config
 
@@ -44,10 +44,8 @@ PARAMS = (
     Param('seed', 0, 'seed of the measurement noise (np.random.SeedSequence)', 0, 2 ** 62),
 )
 
-JOINTS = 'servicer/joint_states'
-BASE = 'servicer/base/odom'
-TARGET = 'target/odom'
-GOAL = 'target/grasp/pose'
+JOINTS, BASE = T.JOINT_STATES.name, T.BASE_ODOM.name
+TARGET, GOAL = T.TARGET_ODOM.name, T.GRASP_POSE.name
 KINDS = ('nan', 'size', 'names', 'stamp')     # the kinds of MessageRejected
 Measure = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
@@ -78,15 +76,15 @@ class NavNoiseNode(GraphNode):
         self._period_checked: set[str] = set()
         self._rejected: Counter[tuple[str, str]] = Counter()
         self._logged: set[str] = set()
-        self._status = self.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
-        self._joints_out = self.create_publisher(JointState, 'nav/' + JOINTS, EPISODE_QOS)
-        self._base_out = self.create_publisher(Odometry, 'nav/' + BASE, EPISODE_QOS)
-        self._target_out = self.create_publisher(Odometry, 'nav/' + TARGET, EPISODE_QOS)
-        self._goal_out = self.create_publisher(PoseStamped, 'nav/' + GOAL, EPISODE_QOS)
-        self.create_subscription(JointState, JOINTS, self._on_joint_states, EPISODE_QOS)
-        self.create_subscription(Odometry, BASE, self._on_base_odom, EPISODE_QOS)
-        self.create_subscription(Odometry, TARGET, self._on_target_odom, EPISODE_QOS)
-        self.create_subscription(PoseStamped, GOAL, self._on_goal, EPISODE_QOS)
+        self._status = T.publisher(self, T.STATUS)
+        self._joints_out = T.publisher(self, T.NAV_JOINT_STATES)
+        self._base_out = T.publisher(self, T.NAV_BASE_ODOM)
+        self._target_out = T.publisher(self, T.NAV_TARGET_ODOM)
+        self._goal_out = T.publisher(self, T.NAV_GRASP_POSE)
+        T.subscription(self, T.JOINT_STATES, self._on_joint_states)
+        T.subscription(self, T.BASE_ODOM, self._on_base_odom)
+        T.subscription(self, T.TARGET_ODOM, self._on_target_odom)
+        T.subscription(self, T.GRASP_POSE, self._on_goal)
         self.get_logger().info('perfect navigation' if config.is_zero
                                else f'measurement models from {source}')
 

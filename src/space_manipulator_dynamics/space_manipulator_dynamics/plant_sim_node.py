@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import PoseStamped, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import WrenchStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
     joint_effort_arrays,
@@ -37,10 +37,8 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.recorder_gate import recorder_listens
 from spacegnc_util.ros.rejections import Rejections
-from visualization_msgs.msg import MarkerArray
 
 from .core.plant import PlantSetup
 from .core.visuals import ServicerVisuals
@@ -103,24 +101,21 @@ class PlantSimNode(GraphNode):
         self._latencies: list[float] = []
         self._missed: list[int] = []               # realtime: ticks whose effort was late
         self._rejections = Rejections(self)
-        self._clock_out = self.create_publisher(Clock, '/clock', EPISODE_QOS)
-        self._joint_states = self.create_publisher(JointState, 'servicer/joint_states',
-                                                   EPISODE_QOS)
-        self._base_odom = self.create_publisher(Odometry, 'servicer/base/odom', EPISODE_QOS)
-        self._ee_pose = self.create_publisher(PoseStamped, 'servicer/ee/pose', EPISODE_QOS)
+        self._clock_out = T.publisher(self, T.CLOCK)
+        self._joint_states = T.publisher(self, T.JOINT_STATES)
+        self._base_odom = T.publisher(self, T.BASE_ODOM)
+        self._ee_pose = T.publisher(self, T.EE_POSE)
         self._clock_ticks = max(1, round(params['clock_period'] * 1e9 / self._dt_ns))
         self._marker_ticks = round(params['marker_period'] * 1e9 / self._dt_ns)
         if self._marker_ticks:
             self._visuals = ServicerVisuals(servicer)
-            self._markers = self.create_publisher(MarkerArray, 'servicer/markers', EPISODE_QOS)
-        self.create_subscription(JointState, 'control/joint_effort', self._on_joint_effort,
-                                 EPISODE_QOS)
-        self.create_subscription(WrenchStamped, 'control/base_wrench', self._on_base_wrench,
-                                 EPISODE_QOS)
+            self._markers = T.publisher(self, T.SERVICER_MARKERS)
+        T.subscription(self, T.JOINT_EFFORT, self._on_joint_effort)
+        T.subscription(self, T.BASE_WRENCH, self._on_base_wrench)
         self._verdict_seen = False
         self._max_lead_ns = round(params['max_lead'] * 1e9)
         self._monitor_ns = 0
-        self.create_subscription(DiagnosticArray, 'episode/status', self._on_status, EPISODE_QOS)
+        T.subscription(self, T.STATUS, self._on_status)
         self._start_delay = params['start_delay']
         self._min_subscribers = params['min_subscribers']
         self._recorder = params['recorder']
@@ -135,8 +130,8 @@ class PlantSimNode(GraphNode):
     # --- start ---------------------------------------------------------------------------
     def _on_start_timer(self) -> None:
         """Tick 0 goes out once the controller talks and the state's listeners are there."""
-        if (self.count_publishers('control/joint_effort') == 0
-                or self.count_subscribers('servicer/joint_states') < self._min_subscribers
+        if (self.count_publishers(T.JOINT_EFFORT.name) == 0
+                or self.count_subscribers(T.JOINT_STATES.name) < self._min_subscribers
                 or not recorder_listens(self, self._recorder)):
             return
         self._waited += 0.05
@@ -167,10 +162,10 @@ class PlantSimNode(GraphNode):
     # --- efforts in ------------------------------------------------------------------------
     def _on_joint_effort(self, msg: JointState) -> None:
         try:
-            tick = self._effort_tick(msg.header.stamp, self._joint_tick, 'control/joint_effort')
+            tick = self._effort_tick(msg.header.stamp, self._joint_tick, T.JOINT_EFFORT.name)
             self._joint = joint_effort_arrays(msg, self._names)
         except MessageRejected as error:
-            self._rejections.reject('control/joint_effort', error)
+            self._rejections.reject(T.JOINT_EFFORT.name, error)
             return
         self._joint_tick = tick
         self._watchdog.fed(tick)
@@ -182,10 +177,10 @@ class PlantSimNode(GraphNode):
 
     def _on_base_wrench(self, msg: WrenchStamped) -> None:
         try:
-            tick = self._effort_tick(msg.header.stamp, self._wrench_tick, 'control/base_wrench')
+            tick = self._effort_tick(msg.header.stamp, self._wrench_tick, T.BASE_WRENCH.name)
             self._wrench = wrench_array(msg)
         except MessageRejected as error:
-            self._rejections.reject('control/base_wrench', error)
+            self._rejections.reject(T.BASE_WRENCH.name, error)
             return
         self._wrench_tick = tick
         if not self._realtime:

@@ -7,10 +7,9 @@ time and publishes ``target/odom`` (pose in world, twist in the target frame) an
 
 from __future__ import annotations
 
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from space_manipulator_dynamics.ros.markers import marker_array
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     ns_from_stamp,
     odometry_msg,
@@ -20,8 +19,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.qos import EPISODE_QOS
-from visualization_msgs.msg import MarkerArray
 
 from .core.setup import TargetSetup, target_shapes
 
@@ -40,10 +37,10 @@ class TargetSimNode(GraphNode):
         self._target = self._setup.build()
         self._period_ns = round(self._setup.period * 1e9)
         self._next_ns = 0
-        self._odom = self.create_publisher(Odometry, 'target/odom', EPISODE_QOS)
-        self._goal = self.create_publisher(PoseStamped, 'target/grasp/pose', EPISODE_QOS)
-        self._markers = self.create_publisher(MarkerArray, 'target/markers', EPISODE_QOS)
-        self.create_subscription(Clock, '/clock', self._on_clock, EPISODE_QOS)
+        self._odom = T.publisher(self, T.TARGET_ODOM)
+        self._goal = T.publisher(self, T.GRASP_POSE)
+        self._markers = T.publisher(self, T.TARGET_MARKERS)
+        T.subscription(self, T.CLOCK, self._on_clock)
 
     def _on_clock(self, msg: Clock) -> None:
         ns = ns_from_stamp(msg.clock)

@@ -11,12 +11,10 @@ import yaml
 from ctc_controller.core.ctc import ComputedTorqueController, ControllerSetup
 from ctc_controller.core.setpoint import JointSegment
 from ctc_controller.ctc_controller_node import CtcControllerNode
-from diagnostic_msgs.msg import DiagnosticArray
-from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import JointState
 from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     joint_effort_arrays,
     joint_state_msg,
@@ -24,9 +22,7 @@ from spacegnc_util.ros.conversions import (
     odometry_msg,
     segment_msg,
 )
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.spinning import spin_until
-from trajectory_msgs.msg import JointTrajectory
 
 DT_NS = 10_000_000
 SETUP = ControllerSetup(arm_q0=(0.0,) * 7)
@@ -41,15 +37,11 @@ def graph(tmp_path):
     episode.write_text(yaml.safe_dump({'controller': to_dict(SETUP)}))
     node = rclpy.create_node('fake_navigation')
     received = {'efforts': [], 'status': []}
-    node.create_subscription(JointState, 'control/joint_effort',
-                             lambda m: received['efforts'].append(m), EPISODE_QOS)
-    node.create_subscription(DiagnosticArray, 'episode/status',
-                             lambda m: received['status'].append(m), EPISODE_QOS)
-    pubs = {'joints': node.create_publisher(JointState, 'nav/servicer/joint_states',
-                                            EPISODE_QOS),
-            'odom': node.create_publisher(Odometry, 'nav/servicer/base/odom', EPISODE_QOS),
-            'setpoint': node.create_publisher(JointTrajectory, 'guidance/setpoint',
-                                              EPISODE_QOS)}
+    T.subscription(node, T.JOINT_EFFORT, received['efforts'].append)
+    T.subscription(node, T.STATUS, received['status'].append)
+    pubs = {'joints': T.publisher(node, T.NAV_JOINT_STATES),
+            'odom': T.publisher(node, T.NAV_BASE_ODOM),
+            'setpoint': T.publisher(node, T.SETPOINT)}
     ctc = CtcControllerNode(parameter_overrides=[
         Parameter('episode_file', value=str(episode)), Parameter('mode', value='realtime')])
     executor = SingleThreadedExecutor()
@@ -57,8 +49,8 @@ def graph(tmp_path):
     executor.add_node(node)
 
     spin = partial(spin_until, executor)
-    assert spin(lambda: ctc.count_publishers('nav/servicer/base/odom') > 0
-                      and node.count_subscribers('guidance/setpoint') > 0)
+    assert spin(lambda: ctc.count_publishers(T.NAV_BASE_ODOM.name) > 0
+                      and node.count_subscribers(T.SETPOINT.name) > 0)
     yield ctc, pubs, received, spin
     executor.shutdown()
     ctc.destroy_node()

@@ -1,1 +1,1 @@
-"""ROS adapters of the docking graph (messages, topic names)."""
+"""ROS adapters of the docking graph (messages, topics)."""

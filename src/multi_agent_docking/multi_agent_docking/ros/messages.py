@@ -1,4 +1,4 @@
-"""Docking messages <-> arrays (common_interfaces only) and the graph's topic names.
+"""Docking messages <-> arrays (common_interfaces only); the topics are in :mod:`.topics`.
 
 Chaser and target states are ``nav_msgs/Odometry`` in ``world``: planar position in
 ``pose.position.{x, y}``, attitude as a yaw quaternion, and the twist expressed in ``world``
@@ -23,19 +23,6 @@ from spacegnc_util.ros.conversions import (
 )
 
 Vector = NDArray[np.float64]
-TARGET = 'docking/target/odom'
-
-
-def state_topic(i: int) -> str:
-    return f'docking/chaser_{i}/odom'
-
-
-def command_topic(i: int) -> str:
-    return f'docking/chaser_{i}/command'
-
-
-def heard_topic(receiver: int, sender: int) -> str:
-    return f'docking/chaser_{receiver}/heard/chaser_{sender}'
 
 
 def planar_msg(ns: int, position: ArrayLike, velocity: ArrayLike, theta: float = 0.0,

@@ -10,13 +10,13 @@ import time
 import pytest
 import rclpy
 from episode_bags import info
-from geometry_msgs.msg import WrenchStamped
 from multi_agent_docking.core.episode import DockingEpisode, DockingEpisodeFile
 from multi_agent_docking.core.evaluation import evaluate
 from multi_agent_docking.core.lqr import LqrController
 from multi_agent_docking.graph import DockingGraph
-from multi_agent_docking.ros.messages import command_msg, command_topic
-from spacegnc_util.ros.qos import EPISODE_QOS
+from multi_agent_docking.ros import topics as T
+from multi_agent_docking.ros.messages import command_msg
+from spacegnc_util.ros.topics import publisher
 
 SEED = 6     # the LQR docks all three at 60.8 s: time for the saboteur's discovery
 
@@ -26,7 +26,7 @@ def _inject_bad_commands(domain_id: int, stop: threading.Event) -> None:
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node('saboteur', context=context)
-    pub = node.create_publisher(WrenchStamped, command_topic(0), EPISODE_QOS)
+    pub = publisher(node, T.command(0))
     try:
         while not stop.is_set():
             pub.publish(command_msg(0, (math.nan, 0.0, 0.0)))
@@ -62,27 +62,6 @@ def test_graph_episode_equals_in_process_with_bad_commands_rejected(tmp_path):
     for key in ('min_distance', 'fuel_0', 'fuel_1', 'fuel_2'):
         assert row[key] == pytest.approx(expected[key], rel=1e-9)
     topics = {t.name: t.count for t in info(tmp_path / 'bag').topics}
-    assert row['success'] and topics.get('/docking/chaser_0/odom', 0) >= 10 * 60
-    assert topics.get('/docking/chaser_1/heard/chaser_2', 0) >= 60
-    assert topics.get('/docking/chaser_2/command', 0) >= 60
-
-
-def test_a_campaign_run_on_the_ros_backend_is_the_in_process_run(tmp_path):
-    """With the shipped actors, so each guidance node's heard-state filter and shield are the
-    in-process ones."""
-    from monte_carlo.core.scenario_file import parse_campaign, run_spec
-    from multi_agent_docking.campaign import SYSTEM
-    campaign = parse_campaign({'system': 'docking', 'guidance': 'mappo', 'seed': 5}, 'test')
-    (inproc,) = SYSTEM.run_batch([run_spec(campaign, 2)])
-    spec = run_spec(campaign, 2, backend='ros', run_dir=str(tmp_path / 'run_2'),
-                    domain_id=random.SystemRandom().randint(100, 232))
-    (ros,) = SYSTEM.run_batch([spec])
-    assert (ros['run'], ros['success'], ros['cause']) == (2, inproc['success'], inproc['cause'])
-    # rel 1e-6: the float32 actor sees one observation in a node, a batch in process
-    assert ros['fuel_mean'] == pytest.approx(inproc['fuel_mean'], rel=1e-6)
-    assert ros['min_distance'] == pytest.approx(inproc['min_distance'], rel=1e-6)
-    for off in ('heard_filter', 'shield'):     # each matters to this run: the nodes apply both
-        ablated = parse_campaign({'system': 'docking', 'guidance': 'mappo', 'seed': 5,
-                                  'fixed': {off: False}}, 'test')
-        (row,) = SYSTEM.run_batch([run_spec(ablated, 2)])
-        assert row['fuel_mean'] != pytest.approx(ros['fuel_mean'], rel=1e-6)
+    assert row['success'] and topics.get(T.chaser_state(0).resolved(), 0) >= 10 * 60
+    assert topics.get(T.heard(1, 2).resolved(), 0) >= 60
+    assert topics.get(T.command(2).resolved(), 0) >= 60

@@ -29,8 +29,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import NS, ns_from_stamp, stamp_from_ns
-from spacegnc_util.ros.qos import EPISODE_QOS
 
 NAMES = ['joint_1', 'joint_2', 'joint_3']
 Q = [0.1, -0.2, 0.3]
@@ -39,8 +39,8 @@ POSE = [1.0, -2.0, 3.5, 0.18257418583505536, 0.3651483716701107, 0.5477225575051
         0.7302967433402214]
 TWIST = [0.1, 0.2, -0.3, 0.01, -0.02, 0.03]
 _DOMAINS = itertools.count()
-INPUTS = {'servicer/joint_states': JointState, 'servicer/base/odom': Odometry,
-          'target/odom': Odometry, 'target/grasp/pose': PoseStamped}
+INPUTS = {topic.name: topic for topic in (T.JOINT_STATES, T.BASE_ODOM, T.TARGET_ODOM,
+                                         T.GRASP_POSE)}
 
 
 def joint_state(ns: int, names=NAMES, q=Q, qd=QD) -> JointState:
@@ -88,18 +88,16 @@ class Graph:
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.nav)
         self.executor.add_node(self.probe)
-        self.pub = {topic: self.probe.create_publisher(kind, topic, EPISODE_QOS)
-                    for topic, kind in INPUTS.items()}
-        self.out: dict[str, list] = {topic: [] for topic in INPUTS}
-        for topic, kind in INPUTS.items():
-            self.probe.create_subscription(kind, 'nav/' + topic, self.out[topic].append,
-                                           EPISODE_QOS)
+        self.pub = {name: T.publisher(self.probe, topic) for name, topic in INPUTS.items()}
+        self.out: dict[str, list] = {name: [] for name in INPUTS}
+        for name, topic in INPUTS.items():
+            T.subscription(self.probe, T.measured(topic), self.out[name].append)
         self.status: list[DiagnosticArray] = []
-        self.probe.create_subscription(DiagnosticArray, 'episode/status', self.status.append,
-                                       EPISODE_QOS)
+        T.subscription(self.probe, T.STATUS, self.status.append)
         self.spin_until(lambda: all(p.get_subscription_count() for p in self.pub.values())
-                        and self.nav.count_subscribers('episode/status') > 0
-                        and all(self.nav.count_subscribers('nav/' + t) for t in INPUTS))
+                        and self.nav.count_subscribers(T.STATUS.name) > 0
+                        and all(self.nav.count_subscribers(T.measured(t).name)
+                                for t in INPUTS.values()))
 
     def spin_until(self, done: Callable[[], bool], timeout: float = 10.0) -> None:
         end = time.monotonic() + timeout
@@ -157,20 +155,20 @@ def test_perfect_navigation_passes_every_message_through_exactly(make_graph):
     graph = make_graph()
     for k in (1, 2):
         ns = k * NS // 100
-        out = graph.exchange('servicer/joint_states', joint_state(ns))
+        out = graph.exchange(T.JOINT_STATES.name, joint_state(ns))
         assert ns_from_stamp(out.header.stamp) == ns
         assert (out.name, list(out.position), list(out.velocity)) == (NAMES, Q, QD)
-        for topic, child in (('servicer/base/odom', 'base'), ('target/odom', 'target')):
+        for topic, child in ((T.BASE_ODOM.name, 'base'), (T.TARGET_ODOM.name, 'target')):
             out = graph.exchange(topic, odometry(ns, child))
             assert ns_from_stamp(out.header.stamp) == ns
             assert (out.header.frame_id, out.child_frame_id) == ('world', child)
             assert pose_of(out.pose.pose) == POSE and twist_of(out.twist.twist) == TWIST
             assert not np.any(out.pose.covariance) and not np.any(out.twist.covariance)
-        out = graph.exchange('target/grasp/pose', goal(ns))
+        out = graph.exchange(T.GRASP_POSE.name, goal(ns))
         assert ns_from_stamp(out.header.stamp) == ns and out.header.frame_id == 'world'
         assert pose_of(out.pose) == POSE
     # joints reordered but the same set: accepted, reported in the first message's order
-    out = graph.exchange('servicer/joint_states',
+    out = graph.exchange(T.JOINT_STATES.name,
                          joint_state(3 * NS // 100, NAMES[::-1], Q[::-1], QD[::-1]))
     assert (out.name, list(out.position)) == (NAMES, Q)
     assert not graph.status
@@ -198,24 +196,24 @@ def test_noisy_navigation_matches_the_core_with_the_same_seed(make_graph):
     core = NavNoise(NOISY, 11)
     for k in (1, 2, 3):
         ns = k * NS // 100
-        out = graph.exchange('servicer/joint_states', joint_state(ns))
+        out = graph.exchange(T.JOINT_STATES.name, joint_state(ns))
         q, qd = core.measure_joints(Q, QD)
         assert ns_from_stamp(out.header.stamp) == ns
         assert list(out.position) == q.tolist() and list(out.velocity) == qd.tolist()
         assert list(out.position) != Q
-        out = graph.exchange('servicer/base/odom', odometry(ns))
+        out = graph.exchange(T.BASE_ODOM.name, odometry(ns))
         pose, twist = core.measure_base(POSE, TWIST)
         assert ns_from_stamp(out.header.stamp) == ns and out.child_frame_id == 'base'
         assert pose_of(out.pose.pose) == pose.tolist() and twist_of(out.twist.twist) == \
             twist.tolist()
         assert pose_of(out.pose.pose) != POSE
         assert math.isclose(np.linalg.norm(pose[3:]), 1.0, abs_tol=1e-15)
-    tgt = graph.exchange('target/odom', odometry(NS // 10, 'target'))
+    tgt = graph.exchange(T.TARGET_ODOM.name, odometry(NS // 10, 'target'))
     assert pose_of(tgt.pose.pose) != POSE and twist_of(tgt.twist.twist) != TWIST
-    out = graph.exchange('target/grasp/pose', goal(NS // 10))
+    out = graph.exchange(T.GRASP_POSE.name, goal(NS // 10))
     assert pose_of(out.pose) == core.measure_goal(POSE).tolist()
     # covariance: diagonal of sigma^2 (+ quantization^2 / 12), row-major 6x6
-    base_pose_cov = np.reshape(graph.out['servicer/base/odom'][-1].pose.covariance, (6, 6))
+    base_pose_cov = np.reshape(graph.out[T.BASE_ODOM.name][-1].pose.covariance, (6, 6))
     np.testing.assert_allclose(np.diag(base_pose_cov), [0.05 ** 2] * 3 + [0.01 ** 2] * 3)
     assert not np.any(base_pose_cov - np.diag(np.diag(base_pose_cov)))
     target_pose_cov = np.reshape(tgt.pose.covariance, (6, 6))
@@ -228,7 +226,7 @@ def test_noisy_navigation_matches_the_core_with_the_same_seed(make_graph):
 def test_bad_messages_are_rejected_counted_and_the_next_good_one_passes(make_graph):
     graph = make_graph()
     ms = NS // 1000
-    joints = 'servicer/joint_states'
+    joints = T.JOINT_STATES.name
     graph.exchange(joints, joint_state(10 * ms))
     graph.reject(joints, joint_state(11 * ms, q=[0.1, math.nan, 0.3]), 'rejected.nan')
     graph.reject(joints, joint_state(12 * ms, q=[0.1, 0.2]), 'rejected.size')
@@ -245,7 +243,7 @@ def test_bad_messages_are_rejected_counted_and_the_next_good_one_passes(make_gra
         'rejected.nan': 1, 'rejected.size': 1, 'rejected.names': 1, 'rejected.stamp': 2}
     assert counts[f'rejected.{joints}.stamp'] == 2
 
-    base = 'servicer/base/odom'
+    base = T.BASE_ODOM.name
     graph.exchange(base, odometry(10 * ms))
     graph.reject(base, odometry(11 * ms, twist=[0.0, math.inf, 0.0, 0.0, 0.0, 0.0]),
                  f'rejected.{base}.nan')
@@ -254,7 +252,7 @@ def test_bad_messages_are_rejected_counted_and_the_next_good_one_passes(make_gra
     graph.exchange(base, odometry(12 * ms))
     assert [ns_from_stamp(m.header.stamp) for m in graph.out[base]] == [10 * ms, 12 * ms]
 
-    pose = 'target/grasp/pose'
+    pose = T.GRASP_POSE.name
     graph.exchange(pose, goal(100 * ms))
     graph.reject(pose, goal(50 * ms), f'rejected.{pose}.stamp')
     graph.reject(pose, goal(200 * ms, pose=[math.nan] * 7), f'rejected.{pose}.nan')

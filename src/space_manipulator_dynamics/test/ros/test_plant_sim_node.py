@@ -7,21 +7,18 @@ import numpy as np
 import pytest
 import rclpy
 import yaml
-from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import WrenchStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
 from space_manipulator_dynamics.plant_sim_node import PlantSimNode
 from spacegnc_util.core.dataclass_io import to_dict
+from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     joint_state_arrays,
     joint_state_msg,
     ns_from_stamp,
     wrench_msg,
 )
-from spacegnc_util.ros.qos import EPISODE_QOS
 from spacegnc_util.ros.spinning import spin_until
 
 NAMES = tuple(f'joint{i}' for i in range(1, 8))
@@ -41,12 +38,10 @@ def graph(tmp_path, params):
     episode.write_text(yaml.safe_dump({'plant': to_dict(PlantSetup(PlantConfig()))}))
     node = rclpy.create_node('fake_controller')
     received = {'states': [], 'status': []}
-    node.create_subscription(JointState, 'servicer/joint_states',
-                             lambda m: received['states'].append(m), EPISODE_QOS)
-    node.create_subscription(DiagnosticArray, 'episode/status',
-                             lambda m: received['status'].append(m), EPISODE_QOS)
-    effort = node.create_publisher(JointState, 'control/joint_effort', EPISODE_QOS)
-    wrench = node.create_publisher(WrenchStamped, 'control/base_wrench', EPISODE_QOS)
+    T.subscription(node, T.JOINT_STATES, received['states'].append)
+    T.subscription(node, T.STATUS, received['status'].append)
+    effort = T.publisher(node, T.JOINT_EFFORT)
+    wrench = T.publisher(node, T.BASE_WRENCH)
     overrides = {'episode_file': str(episode), 'start_delay': 0.0, **params}
     plant = PlantSimNode(parameter_overrides=[Parameter(k, value=v)
                                               for k, v in overrides.items()])

@@ -20,9 +20,8 @@ from collections.abc import Callable
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from std_msgs.msg import Empty
 
-from .qos import ALIVE_QOS
+from .topics import alive, publisher
 
 
 def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -> None:
@@ -34,7 +33,7 @@ def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -
         rclpy.try_shutdown()
         raise SystemExit(2) from None
     # Liveliness only (nothing is published): lets the monitor tell which node was lost.
-    node.create_publisher(Empty, f'episode/alive/{name}', ALIVE_QOS)
+    publisher(node, alive(name))
     gc.collect()
     gc.freeze()
     try:

@@ -8,7 +8,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
 from .conversions import MessageRejected
-from .qos import EPISODE_QOS
+from .topics import STATUS, publisher
 
 
 class Rejections:
@@ -17,7 +17,7 @@ class Rejections:
     def __init__(self, node: Node) -> None:
         self._node = node
         self.counts: Counter[str] = Counter()
-        self._status = node.create_publisher(DiagnosticArray, 'episode/status', EPISODE_QOS)
+        self._status = publisher(node, STATUS)
 
     def reject(self, topic: str, error: MessageRejected) -> None:
         """Count, log the first of each kind, publish the counts."""

@@ -12,10 +12,10 @@ from collections.abc import Callable
 from typing import Any
 
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 
 from .conversions import NS
+from .topics import Topic
 
 _LITTLE, _BIG = struct.Struct('<iI'), struct.Struct('>iI')
 
@@ -27,13 +27,15 @@ def stamp_ns_from_cdr(data: bytes) -> int:
     return sec * NS + nanosec
 
 
-def subscribe_by_stamp(node: Node, msg_type: type, topic: str, qos: QoSProfile,
-                       wanted: Callable[[int], bool],
+def subscribe_by_stamp(node: Node, topic: Topic, wanted: Callable[[int], bool],
                        callback: Callable[[Any, int], None]) -> None:
-    """Call ``callback(msg, stamp_ns)`` for the messages whose stamp is ``wanted``."""
+    """Call ``callback(msg, stamp_ns)`` for the messages of ``topic`` whose stamp is
+    ``wanted``."""
+    msg_type = topic.type
+
     def on_raw(data: bytes) -> None:
         ns = stamp_ns_from_cdr(data)
         if wanted(ns):
             callback(deserialize_message(data, msg_type), ns)
 
-    node.create_subscription(msg_type, topic, on_raw, qos, raw=True)
+    node.create_subscription(msg_type, topic.name, on_raw, topic.qos, raw=True)
