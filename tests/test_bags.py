@@ -280,7 +280,7 @@ def test_sigkill_loses_only_the_chunk_in_progress(processes, tmp_path):
     assert positions == [[i, -i] for i in range(len(positions))]     # a prefix, in order
     # spacegnc bag info works on it from the MCAP alone.
     (bag / 'metadata.yaml').unlink()
-    shown = subprocess.run([str(executable('monte_carlo', 'spacegnc')), 'bag', 'info',
+    shown = subprocess.run([str(executable('spacegnc', 'spacegnc')), 'bag', 'info',
                             str(bag)], capture_output=True, text=True, timeout=60,
                            env=processes.env)
     assert shown.returncode == 0, shown.stderr
@@ -330,7 +330,7 @@ def test_spacegnc_bag_play_synthesises_clock_and_exits_0_then_2_on_bad_input(
     out = tmp_path / 'heard.json'
     processes.python('listener', LISTENER, out, 2 * N, 60)
     processes.wait_for(lambda: 'ready' in processes.log('listener'), 'listener')
-    spacegnc = str(executable('monte_carlo', 'spacegnc'))
+    spacegnc = str(executable('spacegnc', 'spacegnc'))
     played = subprocess.run([spacegnc, 'bag', 'play', str(clockless), '--rate', '8',
                              '--wait-for-subscribers', '1', '--delay', '0.2'],
                             capture_output=True, text=True, timeout=60, env=processes.env)

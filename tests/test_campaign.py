@@ -15,10 +15,10 @@ import pytest
 import yaml
 from episode_loop.tasks.motion_sync import MotionSyncScenario
 from monte_carlo.campaign import Options, load_campaign, run_campaign
-from monte_carlo.cli import main
 from monte_carlo.core.results import read_rows, unescape
 from monte_carlo.core.scenario_file import run_spec
 from monte_carlo.motion_sync_system import scenario_of
+from spacegnc.cli import main
 from spacegnc_util.core.dataclass_io import from_dict
 
 #: What differs between two runs of the same spec: the wall time.
@@ -92,7 +92,7 @@ def test_a_run_that_raises_is_a_failed_row_with_its_traceback_and_the_rest_go_on
 
 def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_path):
     out = tmp_path / 'killed'
-    command = [sys.executable, '-m', 'monte_carlo.cli', 'mc', 'motion_sync', '--runs', '6',
+    command = [sys.executable, '-m', 'spacegnc.cli', 'mc', 'motion_sync', '--runs', '6',
                '--duration', '9', '--workers', '1', '--out', str(out)]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                start_new_session=True)
@@ -116,3 +116,18 @@ def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_p
     assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '12', '--out', str(out),
                  '--resume']) == 2
     assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '9', '--out', str(out)]) == 2
+
+
+def test_the_command_exits_2_naming_the_field(tmp_path, capsys):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('system: motion_sync\ndistributions:\n  omega_err_deg: {dist: normal, '
+                   'mean: 0, sigma: -1}\n')
+    assert main(['mc', str(bad), '--runs', '2', '--out', str(tmp_path / 'out')]) == 2
+    assert 'distributions.omega_err_deg: sigma' in capsys.readouterr().err
+    assert main(['mc', 'no_such_scenario', '--out', str(tmp_path / 'out')]) == 2
+    assert 'motion_sync' in capsys.readouterr().err        # lists the shipped ones
+    assert main(['mc', 'motion_sync', '--set', 'target.radius=0', '--runs', '1']) == 2
+    assert 'scenario.target: geometry.radius' in capsys.readouterr().err
+    assert main(['mc', 'motion_sync', '--record', '1', '--runs', '1',
+                 '--out', str(tmp_path / 'rec')]) == 2
+    assert 'record' in capsys.readouterr().err

@@ -16,7 +16,7 @@ TINY = {'steps': 1024, 'n_envs': 2, 'episode_duration': 6.0, 'checkpoint_every':
 
 
 def _train(config, out, *extra):
-    return [sys.executable, '-m', 'monte_carlo.cli', 'train', 'motion_sync',
+    return [sys.executable, '-m', 'spacegnc.cli', 'train', 'motion_sync',
             '--config', str(config), '--out', str(out), *extra]
 
 

@@ -22,7 +22,10 @@ setup(
     description='Servicer arm guidance: classical damped least squares and learned policies.',
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
-    entry_points={'console_scripts': [
-        'guidance = drl_guidance.guidance_node:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'guidance = drl_guidance.guidance_node:main',
+        ],
+        'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register'],
+    },
 )

@@ -21,8 +21,11 @@ setup(
                 'replay nodes; spacegnc bag.',
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
-    entry_points={'console_scripts': [
-        'recorder = episode_bags.recorder_node:main',
-        'replay = episode_bags.replay_node:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'recorder = episode_bags.recorder_node:main',
+            'replay = episode_bags.replay_node:main',
+        ],
+        'spacegnc.commands': ['bag = episode_bags.commands:register'],
+    },
 )

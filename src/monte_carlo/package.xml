@@ -4,8 +4,8 @@
   <name>monte_carlo</name>
   <version>0.1.0</version>
   <description>
-    Episodes and campaigns of spacegnc: the in-process episode runner, the papers' success
-    verdict, figures, and the spacegnc command.
+    Monte Carlo campaigns of spacegnc (runner, systems, results, statistics, reports and
+    figures, paper 004's evaluation) and the spacegnc subcommands episode, launch, mc and report.
   </description>
   <maintainer email="maintainers@spacegnc.dev">spacegnc maintainers</maintainer>
   <license>Apache-2.0</license>
@@ -14,6 +14,8 @@
   <exec_depend>episode_bags</exec_depend>
   <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>drl_guidance</exec_depend>
+  <!-- docking_report: paper 004's evaluation through the campaign runner -->
+  <exec_depend>multi_agent_docking</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

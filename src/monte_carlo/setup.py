@@ -17,10 +17,16 @@ setup(
     zip_safe=True,
     maintainer='spacegnc maintainers',
     maintainer_email='maintainers@spacegnc.dev',
-    description='Episodes, campaigns and the spacegnc command.',
+    description="Campaigns, and the spacegnc command's episode, launch, mc and report.",
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
-    entry_points={'console_scripts': [
-        'spacegnc = monte_carlo.cli:main',
-    ]},
+    entry_points={
+        'spacegnc.commands': [
+            'episode = monte_carlo.episode_command:register_episode',
+            'launch = monte_carlo.episode_command:register_launch',
+            'mc = monte_carlo.campaign_command:register_mc',
+            'report = monte_carlo.campaign_command:register_report',
+        ],
+        'spacegnc.systems': ['motion_sync = monte_carlo.motion_sync_system:SYSTEM'],
+    },
 )

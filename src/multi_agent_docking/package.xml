@@ -14,7 +14,7 @@
 
   <exec_depend>spacegnc_util</exec_depend>
   <exec_depend>space_manipulator_dynamics</exec_depend>
-  <exec_depend>monte_carlo</exec_depend>
+  <exec_depend>episode_loop</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

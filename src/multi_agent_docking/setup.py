@@ -21,9 +21,14 @@ setup(
     description='Paper 004 multi-agent docking: MAPPO, LQR, comm constraints, campaign, nodes.',
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
-    entry_points={'console_scripts': [
-        'docking_plant = multi_agent_docking.docking_plant_node:main',
-        'docking_guidance = multi_agent_docking.docking_guidance_node:main',
-        'comm_link = multi_agent_docking.comm_link_node:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'docking_plant = multi_agent_docking.docking_plant_node:main',
+            'docking_guidance = multi_agent_docking.docking_guidance_node:main',
+            'comm_link = multi_agent_docking.comm_link_node:main',
+        ],
+        'spacegnc.systems': ['docking = multi_agent_docking.campaign:SYSTEM'],
+        'spacegnc.trainers': ['docking = multi_agent_docking.training:register'],
+        'spacegnc.launchers': ['docking = multi_agent_docking.graph:launch'],
+    },
 )

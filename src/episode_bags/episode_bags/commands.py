@@ -1,4 +1,7 @@
-"""``spacegnc bag info|play``: the handlers behind the command's ``bag`` subparsers."""
+"""``spacegnc bag info|play``: the ``bag`` subcommand (entry point ``spacegnc.commands``).
+
+``info`` reads the bag with the MCAP reader alone; ``play`` imports rclpy only when it plays.
+"""
 
 from __future__ import annotations
 
@@ -29,3 +32,22 @@ def bag_play(args: argparse.Namespace) -> int:
 
     return play(args.bag, rate=args.rate, delay=args.delay, publish_clock=not args.no_clock,
                 wait_for_subscribers=args.wait_for_subscribers)
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``bag info`` and ``bag play`` to the ``spacegnc`` subcommands."""
+    bag = commands.add_parser('bag', help='read or replay a recorded bag (rosbag2 + MCAP)')
+    bag_commands = bag.add_subparsers(dest='bag_command', required=True)
+    info = bag_commands.add_parser('info', help="a bag's topics, types, counts and duration")
+    info.add_argument('bag', help='rosbag2 directory (or .mcap file)')
+    info.set_defaults(handler=bag_info)
+    play = bag_commands.add_parser('play', help='publish a bag back with its timing')
+    play.add_argument('bag', help='rosbag2 directory (or .mcap file)')
+    play.add_argument('--rate', type=float, default=1.0, help='speed factor, > 0 (default 1)')
+    play.add_argument('--delay', type=float, default=0.5,
+                      help='seconds for discovery before the first message (default 0.5)')
+    play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
+                      help='first wait until every topic has N subscribers (default 0)')
+    play.add_argument('--no-clock', action='store_true',
+                      help="publish no /clock (neither the bag's nor a synthesised one)")
+    play.set_defaults(handler=bag_play)

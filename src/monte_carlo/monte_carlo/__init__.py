@@ -1,1 +1,1 @@
-"""Episodes and campaigns of spacegnc, and the spacegnc command."""
+"""Campaigns of spacegnc, and the ``spacegnc`` subcommands episode, launch, mc and report."""

@@ -3,6 +3,7 @@
 ``mc`` exits 0 when every run it was asked for has a row, 1 when a run raised (its traceback is
 in the results and the report) or a worker died, 2 on bad input, 130 when interrupted (finished
 runs are kept: ``--resume`` continues). Its last line is the verdict with the Wilson interval.
+The runner and the report (the systems' dynamics, matplotlib) are imported when a handler runs.
 """
 
 from __future__ import annotations
@@ -14,12 +15,11 @@ from typing import Any
 
 import yaml
 
-from .campaign import Options, load_campaign, run_campaign
-from .core.results import read_rows
-from .report import write_report
-
 
 def _mc(args: argparse.Namespace) -> int:
+    from .campaign import Options, load_campaign, run_campaign
+    from .core.results import read_rows
+
     values = dict(_assignment(text) for text in args.set)
     if args.duration is not None:
         values['duration'] = args.duration
@@ -70,13 +70,15 @@ def _assignment(text: str) -> tuple[str, Any]:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
     path = write_report(Path(args.results))
     print(f'report: {path}')
     return 0
 
 
-def register(commands: argparse._SubParsersAction) -> None:
-    """Add ``mc`` and ``report`` to the ``spacegnc`` subcommands."""
+def register_mc(commands: argparse._SubParsersAction) -> None:
+    """Add ``mc`` to the ``spacegnc`` subcommands."""
     mc = commands.add_parser('mc', help='a Monte Carlo campaign: results table, success rate '
                              'with its Wilson interval, report with figures')
     mc.add_argument('scenario', help='a shipped scenario (motion_sync, motion_sync_omega_err, '
@@ -105,6 +107,10 @@ def register(commands: argparse._SubParsersAction) -> None:
                     '; replaces its distribution')
     mc.add_argument('--guidance', help="classical, ppo or a policy file (default: the file's)")
     mc.set_defaults(handler=_mc)
+
+
+def register_report(commands: argparse._SubParsersAction) -> None:
+    """Add ``report`` to the ``spacegnc`` subcommands."""
     report = commands.add_parser('report', help="rebuild a campaign's report.md and figures")
     report.add_argument('results', help='the campaign folder (spacegnc mc --out)')
     report.set_defaults(handler=_report)

@@ -107,13 +107,13 @@ class MotionSyncSystem:
         """Build the scenario with every distribution at each of its extremes."""
         randomisation(campaign)
         rng = np.random.default_rng(0)
-        setup = episode_setup(build_scenario(campaign, merge(campaign.fixed, {}), rng))
+        setup = episode_setup(build_scenario(campaign, campaign.parameters({}), rng))
         guidance_setup(setup.guidance, campaign.guidance)
         firsts = {name: d.extremes()[0] for name, d in campaign.distributions.items()}
         for name, distribution in campaign.distributions.items():
             for value in distribution.extremes():
                 try:
-                    build_scenario(campaign, merge(campaign.fixed, {**firsts, name: value}), rng)
+                    build_scenario(campaign, campaign.parameters({**firsts, name: value}), rng)
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
 

@@ -99,12 +99,11 @@ class DockingSystem:
 
     def validate(self, campaign) -> None:
         """Resolve the fixed values and every distribution's extremes; load the guidance."""
-        from monte_carlo.core.scenario_file import merge
         config = run_config(dict(campaign.fixed))
         for name, distribution in campaign.distributions.items():
             for value in distribution.extremes():
                 try:
-                    run_config(merge(campaign.fixed, {name: value}))
+                    run_config(campaign.parameters({name: value}))
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
         controller(campaign.guidance if campaign.guidance != 'classical' else 'mappo',

@@ -2,7 +2,7 @@
 
 A scenario file (YAML)::
 
-    system: motion_sync          # a registered system (monte_carlo.core.systems.SYSTEMS)
+    system: motion_sync          # an installed system (entry-point group spacegnc.systems)
     description: paper 000, nominal
     guidance: classical          # classical | ppo | a policy file
     seed: 0                      # campaign seed (--seed overrides)
@@ -143,6 +143,11 @@ class CampaignSpec:
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()
                               ).hexdigest()[:16]
 
+    def parameters(self, values: Mapping[str, Any]) -> dict[str, Any]:
+        """The fixed values with the dotted ``values`` written in (nested): a run's parameters,
+        or those a system's ``validate`` checks a distribution's extreme with."""
+        return merge(self.fixed, values)
+
 
 @dataclass(frozen=True)
 class RunSpec:
@@ -175,7 +180,7 @@ class RunSpec:
 
     def parameters(self) -> dict[str, Any]:
         """The fixed values with the sampled ones written in (nested)."""
-        return merge(self.campaign.fixed, self.sampled)
+        return self.campaign.parameters(self.sampled)
 
 
 def run_seed(campaign_seed: int, index: int) -> int:

@@ -2,9 +2,11 @@
 
 The campaign runner (``monte_carlo.campaign``) owns everything around the episodes: the scenario
 file, per-run seeds, workers (local processes or Ray), the results file, resume, statistics and
-the report. A *system* owns its parameters and its episodes. To plug one in, give a module a
-``SYSTEM`` object with these members and add ``name -> 'module:SYSTEM'`` to :data:`SYSTEMS`
-(imported only when a scenario file names it)::
+the report. A *system* owns its parameters and its episodes, and lives in the package that owns
+them: the runner names none. To plug one in, give a module a ``SYSTEM`` object with these
+members and declare it in the entry-point group ``spacegnc.systems`` of its package's
+``setup.py``, ``'docking = multi_agent_docking.campaign:SYSTEM'`` (imported only when a scenario
+file names it)::
 
     class DockingSystem:
         name = 'docking'
@@ -36,17 +38,15 @@ values and ``wall_s``.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Iterable, Sequence
+from functools import cache
+from importlib.metadata import EntryPoint, entry_points
 from typing import Protocol
 
 from .scenario_file import CampaignSpec, RunSpec
 
-#: System name -> ``module:attribute`` of its :class:`System`, imported lazily.
-SYSTEMS = {
-    'motion_sync': 'monte_carlo.motion_sync_system:SYSTEM',
-    'docking': 'multi_agent_docking.campaign:SYSTEM',
-}
+#: Entry-point group of the systems: ``name = module:SYSTEM``.
+GROUP = 'spacegnc.systems'
 
 
 class System(Protocol):
@@ -63,15 +63,21 @@ class System(Protocol):
     def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]: ...
 
 
+@cache
+def installed() -> dict[str, EntryPoint]:
+    """The installed systems by name, nothing imported (read once: a worker asks per batch)."""
+    return {entry.name: entry for entry in entry_points(group=GROUP)}
+
+
 def get_system(name: str) -> System:
     """The registered system ``name``; a ValueError naming ``system`` if it is unknown or its
     package is not installed."""
-    if name not in SYSTEMS:
-        raise ValueError(f'system: unknown system {name!r} (one of {", ".join(SYSTEMS)})')
-    module_name, attribute = SYSTEMS[name].split(':')
+    systems = installed()
+    if name not in systems:
+        raise ValueError(f'system: unknown system {name!r} (one of {", ".join(sorted(systems))})')
+    entry = systems[name]
     try:
-        module = importlib.import_module(module_name)
+        return entry.load()
     except ModuleNotFoundError as exc:
-        raise ValueError(f'system: {name!r} needs the {module_name.split(".")[0]} package, '
+        raise ValueError(f'system: {name!r} needs the {entry.module.split(".")[0]} package, '
                          f'which is not installed ({exc}); run tools/bootstrap') from None
-    return getattr(module, attribute)

@@ -1,12 +1,13 @@
 """Scenario files: strict validation naming the field, run seeds, and paper 000's draw."""
 
+from importlib.metadata import EntryPoint
+
 import numpy as np
 import pytest
 from episode_loop.tasks.motion_sync import MotionSyncScenario, Randomisation, sample_scenario
 from monte_carlo.campaign import load_campaign, shipped_scenarios
-from monte_carlo.cli import main
 from monte_carlo.core.scenario_file import draw, parse_campaign, run_seed, run_spec
-from monte_carlo.core.systems import SYSTEMS, get_system
+from monte_carlo.core.systems import GROUP, get_system, installed
 from monte_carlo.motion_sync_system import SYSTEM, scenario_of
 
 
@@ -87,25 +88,11 @@ def test_every_shipped_scenario_loads_and_the_joint_failure_one_locks_a_joint():
     assert 0.5 <= radius <= 1.5 and radius != 1.0
 
 
-def test_the_command_exits_2_naming_the_field(tmp_path, capsys):
-    bad = tmp_path / 'bad.yaml'
-    bad.write_text('system: motion_sync\ndistributions:\n  omega_err_deg: {dist: normal, '
-                   'mean: 0, sigma: -1}\n')
-    assert main(['mc', str(bad), '--runs', '2', '--out', str(tmp_path / 'out')]) == 2
-    assert 'distributions.omega_err_deg: sigma' in capsys.readouterr().err
-    assert main(['mc', 'no_such_scenario', '--out', str(tmp_path / 'out')]) == 2
-    assert 'motion_sync' in capsys.readouterr().err        # lists the shipped ones
-    assert main(['mc', 'motion_sync', '--set', 'target.radius=0', '--runs', '1']) == 2
-    assert 'scenario.target: geometry.radius' in capsys.readouterr().err
-    assert main(['mc', 'motion_sync', '--record', '1', '--runs', '1',
-                 '--out', str(tmp_path / 'rec')]) == 2
-    assert 'record' in capsys.readouterr().err
-
-
 def test_an_unknown_or_uninstalled_system_is_named(monkeypatch):
     with pytest.raises(ValueError, match="system: unknown system 'nope'"):
         get_system('nope')
-    monkeypatch.setitem(SYSTEMS, 'elsewhere', 'no_such_package.campaign:SYSTEM')
+    stale = EntryPoint('elsewhere', 'no_such_package.campaign:SYSTEM', GROUP)  # metadata only
+    monkeypatch.setitem(installed(), 'elsewhere', stale)
     with pytest.raises(ValueError, match="system: 'elsewhere' needs the no_such_package package"):
         get_system('elsewhere')
     assert get_system('motion_sync') is SYSTEM

@@ -1,14 +1,15 @@
-"""The spacegnc command's episode: exit codes, verdict line, the figure and the series."""
+"""spacegnc episode (monte_carlo's subcommand): exit codes, the verdict line with the
+scenario's thresholds, the figure and the series."""
 
 import csv
 
-from monte_carlo.cli import main
+from spacegnc.cli import main
 
 
 def test_episode_writes_the_figure_and_series_and_exits_on_its_verdict(tmp_path, capsys):
     assert main(['episode', '--duration', '60', '--out', str(tmp_path)]) == 0
     printed = capsys.readouterr().out
-    assert 'verdict: SUCCESS' in printed
+    assert 'verdict: SUCCESS: inside 5 cm / 5 cm / 5 deg from' in printed
     png = tmp_path / 'ee_errors.png'
     assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     rows = list(csv.DictReader((tmp_path / 'ee_errors.csv').open()))
@@ -16,6 +17,13 @@ def test_episode_writes_the_figure_and_series_and_exits_on_its_verdict(tmp_path,
     # Too short to hold 30 s inside: a failed episode exits 1.
     assert main(['episode', '--duration', '21', '--out', str(tmp_path)]) == 1
     assert 'verdict: FAILURE' in capsys.readouterr().out
+
+
+def test_the_verdict_names_the_scenario_s_thresholds(tmp_path, capsys):
+    scenario = tmp_path / 'wide.yaml'
+    scenario.write_text('thresholds: {position: 0.1, attitude_deg: 8.0}\n')
+    assert main(['episode', str(scenario), '--duration', '60', '--out', str(tmp_path)]) == 0
+    assert 'verdict: SUCCESS: inside 10 cm / 10 cm / 8 deg from' in capsys.readouterr().out
 
 
 def test_bad_input_exits_2_naming_the_field(capsys):

@@ -1,10 +1,11 @@
-"""The docking campaign system: rows per run, a run alone equals it in a batch, bad values."""
+"""The docking campaign system (multi_agent_docking.campaign) in the campaign runner's specs:
+rows per run, a run alone equals it in a batch, bad values."""
 
 import math
 
 import pytest
 from monte_carlo.core.scenario_file import parse_campaign, run_spec
-from multi_agent_docking.campaign import SYSTEM, run_config
+from multi_agent_docking.campaign import SYSTEM
 
 
 def _campaign(**fixed):
@@ -25,13 +26,6 @@ def test_rows_carry_the_columns_and_a_run_alone_is_the_same_run():
     alone = next(iter(SYSTEM.run_batch([specs[4]])))
     assert (alone['success'], alone['cause']) == (rows[4]['success'], rows[4]['cause'])
     assert alone['min_distance'] == pytest.approx(rows[4]['min_distance'], rel=1e-12)
-
-
-def test_perfect_comm_and_overrides_resolve():
-    config = run_config({'comm': 'perfect', 'task': {'speed_range': 0.001}, 'spin_deg': 0.0})
-    assert config.comm.position_sigma == 0.0 and config.task.speed_range == 0.001
-    assert config.task.spin_range_deg == 0.0
-    assert config.heard_filter and not run_config({'heard_filter': False}).heard_filter
 
 
 @pytest.mark.parametrize(('fixed', 'field'), [

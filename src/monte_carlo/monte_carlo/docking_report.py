@@ -1,4 +1,4 @@
-"""Paper 004's Monte Carlo evaluation, all of it: ``python -m multi_agent_docking.report``.
+"""Paper 004's Monte Carlo evaluation, all of it: ``python -m monte_carlo.docking_report``.
 
 Runs each campaign through the Monte Carlo runner (the same results store and report as
 ``spacegnc mc docking``; the equivalent command is printed beside each), then writes
@@ -22,16 +22,16 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from monte_carlo.campaign import Options, load_campaign, run_campaign
-from monte_carlo.core.results import read_rows
-from monte_carlo.core.statistics import success_rate
+from multi_agent_docking.campaign import controller
+from multi_agent_docking.core.comm import CommConfig
+from multi_agent_docking.core.config import N_AGENTS, TaskConfig
+from multi_agent_docking.core.eval_sim import simulate
+from multi_agent_docking.core.evaluation import draw_episodes
+from multi_agent_docking.figures import plot_min_distance, plot_trajectories
 
-from .campaign import controller
-from .core.comm import CommConfig
-from .core.config import N_AGENTS, TaskConfig
-from .core.eval_sim import simulate
-from .core.evaluation import draw_episodes
-from .figures import plot_min_distance, plot_trajectories
+from .campaign import Options, load_campaign, run_campaign
+from .core.results import read_rows
+from .core.statistics import success_rate
 
 
 @dataclass(frozen=True)

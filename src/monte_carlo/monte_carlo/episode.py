@@ -1,0 +1,117 @@
+"""One motion-synchronisation episode as ``spacegnc episode`` and ``spacegnc launch`` run it.
+
+``episode``: in process, with the classical DLS guidance, writing ``ee_errors.png`` and
+``.csv``; ``launch``: the same scenario as the ROS graph of :mod:`episode_loop.graph`. Both print
+the scenario and the verdict against the scenario's own thresholds. The arguments are
+:mod:`.episode_command`'s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+from drl_guidance.core.classical import DlsGuidance
+from episode_loop.core.pose_errors import Thresholds
+from episode_loop.core.run import EpisodeResult, run_episode
+from episode_loop.graph import EPISODE_NODES, EpisodeGraph, launch_options, write_episode_file
+from episode_loop.tasks.motion_sync import (
+    Q_M0_DEG,
+    MotionSyncScenario,
+    episode_setup,
+    sample_scenario,
+)
+from spacegnc_util.core.dataclass_io import from_dict
+
+from .figures import plot_ee_errors
+
+
+def scenario(args: argparse.Namespace) -> MotionSyncScenario:
+    """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
+    omega = args.omega_deg
+    if args.scenario == 'motion_sync':
+        drawn = sample_scenario(np.random.default_rng(args.seed))
+        omega = 1.0 if omega is None else omega
+    else:
+        path = Path(args.scenario)
+        try:
+            data = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError) as exc:
+            raise ValueError(f'scenario: cannot read {path}: {exc}') from None
+        drawn = from_dict(MotionSyncScenario, data or {}, path.name)
+    overrides = {'omega_trg_deg': omega, 'duration': args.duration}
+    return replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
+
+
+def region(thresholds: Thresholds) -> str:
+    """The success region as the verdict line names it, e.g. ``5 cm / 5 cm / 5 deg``."""
+    position = f'{100 * thresholds.position:g} cm'
+    return f'{position} / {position} / {thresholds.attitude_deg:g} deg'
+
+
+def episode(args: argparse.Namespace) -> int:
+    """Run the episode in process; exit 0 on success, 1 on failure."""
+    chosen = scenario(args)
+    print(f'motion synchronisation, classical DLS guidance, {args.scenario} seed {args.seed}: '
+          f'target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
+          f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + '
+          f'{np.round(chosen.joint_offsets_deg, 1).tolist()} deg, grasp point '
+          f'{np.round(chosen.grasp_point, 3).tolist()} m')
+    start = time.perf_counter()
+    result = run_episode(episode_setup(chosen), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    wall = time.perf_counter() - start
+    out = Path(args.out)
+    figure = plot_ee_errors(result, out / 'ee_errors.png', chosen.thresholds.position,
+                            chosen.thresholds.attitude_deg,
+                            f'seed {args.seed}, {chosen.omega_trg_deg:+.1f} deg/s')
+    _write_series(result, out / 'ee_errors.csv')
+    verdict = result.verdict
+    print(f'{result.t[-1]:.1f} s simulated in {wall:.2f} s wall '
+          f'({result.t[-1] / wall:.0f}x real time); smallest GJM singular value '
+          f'{result.min_singular_value:.3f}')
+    if verdict.success:
+        print(f'verdict: SUCCESS: inside {region(chosen.thresholds)} from '
+              f'{verdict.first_entry:.1f} s, longest stay {verdict.longest_inside:.1f} s')
+    else:
+        print(f'verdict: FAILURE ({verdict.cause}): longest stay {verdict.longest_inside:.1f} s')
+    print(f'figure: {figure}')
+    return 0 if verdict.success else 1
+
+
+def launch(args: argparse.Namespace) -> int:
+    """Run the episode as the ROS graph (or only write its file); exit 0 on success."""
+    chosen = scenario(args)
+    setup = episode_setup(chosen)
+    out = Path(args.out)
+    if args.write_only:
+        print(f'episode file: {write_episode_file(setup, out)}')
+        return 0
+    graph = EpisodeGraph(setup, out, mode=args.mode, **launch_options(args))
+    print(f'launching the episode graph on ROS_DOMAIN_ID {graph.domain_id} '
+          f'({len(EPISODE_NODES)} nodes{", recording" if args.record else ""}), logs in {out}')
+    outcome = graph.run(timeout=args.timeout)
+    if outcome.result is None:
+        print(f'verdict: FAILURE (no verdict: {outcome.cause}); see the node logs in {out}')
+        return 1
+    result = outcome.result
+    print(f'{chosen.duration:.1f} s simulated in {outcome.wall:.1f} s wall '
+          f'({chosen.duration / outcome.wall:.1f}x real time)')
+    if result['success']:
+        print(f'verdict: SUCCESS: inside {region(chosen.thresholds)} from '
+              f'{result["first_entry"]:.1f} s, longest stay {result["longest_inside"]:.1f} s')
+        return 0
+    print(f'verdict: FAILURE ({result["cause"]}): longest stay {result["longest_inside"]:.1f} s')
+    return 1
+
+
+def _write_series(result: EpisodeResult, path: Path) -> None:
+    with path.open('w', newline='') as stream:
+        writer = csv.writer(stream)
+        writer.writerow(['t_s', 'along_m', 'across_m', 'attitude_rad'])
+        writer.writerows(zip(result.t, result.along, result.across, result.attitude,
+                             strict=True))
