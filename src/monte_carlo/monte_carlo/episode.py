@@ -15,7 +15,6 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-import yaml
 from drl_guidance.core.classical import DlsGuidance
 from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import EpisodeResult, run_episode
@@ -26,7 +25,7 @@ from episode_loop.tasks.motion_sync import (
     episode_setup,
     sample_scenario,
 )
-from spacegnc_util.core.dataclass_io import from_dict
+from spacegnc_util.core.dataclass_io import load_yaml
 
 from .figures import plot_ee_errors
 
@@ -38,12 +37,7 @@ def scenario(args: argparse.Namespace) -> MotionSyncScenario:
         drawn = sample_scenario(np.random.default_rng(args.seed))
         omega = 1.0 if omega is None else omega
     else:
-        path = Path(args.scenario)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise ValueError(f'scenario: cannot read {path}: {exc}') from None
-        drawn = from_dict(MotionSyncScenario, data or {}, path.name)
+        drawn = load_yaml(MotionSyncScenario, args.scenario, 'scenario')
     overrides = {'omega_trg_deg': omega, 'duration': args.duration}
     return replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
 

@@ -1,8 +1,8 @@
 """The ``motion_sync`` campaign system: paper 000's episode, in process or as the ROS graph.
 
 A run's scenario is, in order: the file's ``fixed`` values (any :class:`MotionSyncScenario`
-field, nested), paper 000's draw (:func:`sample_scenario` with the file's ``randomisation``,
-unless it is null) from generator 1 of the run, and then the fixed and sampled values written
+field, nested), paper 000's draw (the task's ``sample`` with the file's ``randomisation``, unless
+it is null) from generator 1 of the run, and then the fixed and sampled values written
 over that draw, so a value the file names always wins. Joint failures (paper 002) are this
 system with a ``locks`` entry. Both backends run the same :class:`EpisodeSetup`, so in lockstep
 they give the same row.
@@ -22,12 +22,7 @@ from drl_guidance.core.selection import build_guidance, select_guidance
 from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
 from episode_loop.core.run import run_episode
 from episode_loop.graph import EpisodeGraph
-from episode_loop.tasks.motion_sync import (
-    MotionSyncScenario,
-    Randomisation,
-    episode_setup,
-    sample_scenario,
-)
+from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
 from spacegnc_util.core.validation import require
 
@@ -47,7 +42,7 @@ def build_scenario(campaign: CampaignSpec, parameters: Mapping[str, Any],
     base = from_dict(MotionSyncScenario, dict(parameters), 'scenario')
     if campaign.randomisation is None:
         return base
-    drawn = sample_scenario(rng, randomisation(campaign), base)
+    drawn = TASK.sample(rng, randomisation(campaign), base)
     return from_dict(MotionSyncScenario, merge(to_dict(drawn), _dotted(parameters)), 'scenario')
 
 
@@ -88,7 +83,7 @@ def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
 
 
 def run_setup(spec: RunSpec, scenario: MotionSyncScenario) -> EpisodeSetup:
-    setup = episode_setup(scenario)
+    setup = TASK.setup(scenario)
     return replace(setup, guidance=guidance_setup(setup.guidance, spec.campaign.guidance))
 
 
@@ -107,7 +102,7 @@ class MotionSyncSystem:
         """Build the scenario with every distribution at each of its extremes."""
         randomisation(campaign)
         rng = np.random.default_rng(0)
-        setup = episode_setup(build_scenario(campaign, campaign.parameters({}), rng))
+        setup = TASK.setup(build_scenario(campaign, campaign.parameters({}), rng))
         guidance_setup(setup.guidance, campaign.guidance)
         firsts = {name: d.extremes()[0] for name, d in campaign.distributions.items()}
         for name, distribution in campaign.distributions.items():
