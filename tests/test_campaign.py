@@ -1,4 +1,5 @@
-"""Campaigns across processes: reproducible runs, a raising run, resume after SIGKILL, the report.
+"""Campaigns across processes: reproducible runs, a raising run, resume after SIGKILL, the report;
+bad input refused before anything is written; no process outlives a SIGKILLed campaign.
 
 Short episodes (10-20 s) on local worker processes; the ROS-backend and Ray tests are in
 ``test_campaign_backends.py``.
@@ -116,6 +117,134 @@ def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_p
     assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '12', '--out', str(out),
                  '--resume']) == 2
     assert main(['mc', 'motion_sync', '--runs', '6', '--duration', '9', '--out', str(out)]) == 2
+
+
+@pytest.mark.parametrize(('argv', 'field'), [
+    (['--runs', '1000000000000'], 'runs: expected an integer >= 1 and <= 1000000'),
+    (['--duration', '1e30'], 'scenario.duration: must be <= 86400 s'),
+    (['--set', 'locks=[{joint: 42}]'], 'lock.joint: joint 42 does not exist (arm has 7)'),
+    (['--seed', '-1'], 'seed: expected an integer >= 0'),
+    (['--record', '-5', '--backend', 'ros'], 'record: expected an integer >= -1'),
+    (['--only', '-1'], 'only: expected an integer >= 0'),
+    (['--workers', '0'], 'workers: expected an integer >= 1'),
+    (['--workers', '100000'], 'workers: expected an integer >= 1 and <='),
+])
+def test_bad_input_exits_2_naming_the_field_and_writes_nothing(tmp_path, capsys, argv, field):
+    out = tmp_path / 'out'
+    start = time.monotonic()
+    assert main(['mc', 'motion_sync', '--runs', '2', *argv, '--out', str(out)]) == 2
+    assert time.monotonic() - start < 30       # refused up front, not after building every run
+    err = capsys.readouterr().err.strip()
+    assert err.startswith('spacegnc: error: ') and field in err and '\n' not in err
+    assert not out.exists()
+    # and the same --out then takes a good campaign (nothing left that blocks it)
+    assert main(['mc', 'motion_sync', '--runs', '1', '--duration', '3', '--out', str(out)]) == 0
+
+
+def test_a_scenario_file_with_too_many_runs_or_an_endless_duration_is_refused(tmp_path, capsys):
+    for text, field in (('runs: 1000000000000', 'runs: expected an integer >= 0 and <= '),
+                        ('fixed: {duration: 1.0e+30}', 'scenario.duration: must be <= '),
+                        ('distributions:\n  duration: {dist: choice, values: [30.0, 1.0e+30]}',
+                         'distributions.duration = 1e+30: scenario.duration')):
+        scenario = tmp_path / 'bad.yaml'
+        scenario.write_text(f'system: motion_sync\n{text}\n')
+        assert main(['mc', str(scenario), '--runs', '1', '--out', str(tmp_path / 'o')]) == 2
+        assert field in capsys.readouterr().err
+        assert not (tmp_path / 'o').exists()
+
+
+def test_a_policy_file_that_is_damaged_or_does_not_fit_exits_2_before_any_run(tmp_path, capsys):
+    import torch
+    from drl_guidance.core.observation import OBSERVATION_SIZE
+    from drl_guidance.core.policy import SHIPPED_POLICY, ActorNetwork, policy_digest, save_policy
+    meta = {'observation_size': OBSERVATION_SIZE, 'action_size': 3, 'hidden': [8],
+            'activation': 'tanh', 'max_joint_rate': 0.06}
+    three = save_policy(tmp_path / 'three.pt', ActorNetwork(OBSERVATION_SIZE, 3, [8]).state_dict(),
+                        meta)
+    actor = ActorNetwork(OBSERVATION_SIZE, 7, [8]).state_dict()
+    endless = {**meta, 'action_size': 7, 'max_joint_rate': float('inf')}
+    torch.save({'format': 'spacegnc-policy/1', 'actor': actor,
+                'meta': {**endless, 'digest': policy_digest(endless, actor)}}, tmp_path / 'inf.pt')
+    flipped = bytearray(SHIPPED_POLICY.read_bytes())
+    for i in range(len(flipped) // 2, len(flipped) // 2 + 2000):
+        flipped[i] ^= 0x01
+    (tmp_path / 'flipped.pt').write_bytes(bytes(flipped))
+    for path, reason in ((three, 'meta.action_size is 3, the arm has 7 joints'),
+                         (tmp_path / 'inf.pt', 'meta.max_joint_rate must be a finite number'),
+                         (tmp_path / 'flipped.pt', 'meta.digest does not match')):
+        out = tmp_path / f'out_{path.stem}'
+        assert main(['mc', 'motion_sync', '--guidance', str(path), '--runs', '2',
+                     '--out', str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith('spacegnc: error: guidance: ') and reason in err
+        assert not out.exists()
+
+
+def _children() -> dict[int, list[int]]:
+    """Every process's children, from /proc."""
+    children: dict[int, list[int]] = {}
+    for entry in Path('/proc').iterdir():
+        if entry.name.isdigit():
+            try:
+                ppid = int((entry / 'stat').read_text().rsplit(')', 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            children.setdefault(ppid, []).append(int(entry.name))
+    return children
+
+
+def _descendants(pid: int) -> set[int]:
+    children, found, todo = _children(), set(), [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.add(child)
+            todo.append(child)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return (Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0]) != 'Z'
+    except (OSError, IndexError):
+        return False
+
+
+@pytest.mark.parametrize(('backend', 'processes'), [('inproc', 1), ('ros', 7)])
+def test_no_worker_or_node_outlives_a_sigkilled_campaign(tmp_path, backend, processes):
+    """SIGKILL the ``spacegnc mc`` process alone (no group kill): its worker (and a
+    multiprocessing resource tracker, where the start method has one) and, on the ros backend,
+    the run's 6 node processes all die with it (before the fix the worker finished its run, the
+    graph its episode)."""
+    out = tmp_path / 'killed'
+    env = {**os.environ, 'SPACEGNC_DOMAIN_IDS': '140-150'}
+    process = subprocess.Popen(
+        [sys.executable, '-m', 'spacegnc.cli', 'mc', 'motion_sync', '--runs', '2',
+         '--duration', '3600', '--workers', '1', '--backend', backend, '--out', str(out)],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    started: set[int] = set()
+    try:
+        deadline = time.monotonic() + 120
+        while len(started := _descendants(process.pid)) < processes:
+            assert process.poll() is None, 'the campaign ended before it could be killed'
+            assert time.monotonic() < deadline, f'only {len(started)} child processes'
+            time.sleep(0.2)
+        time.sleep(1.0)                       # the run under way
+        started = _descendants(process.pid)
+        process.kill()
+        process.wait(timeout=10)
+        deadline = time.monotonic() + 20
+        while (alive := {pid for pid in started if _alive(pid)}) and (
+                time.monotonic() < deadline):
+            time.sleep(0.1)
+        assert not alive, f'{len(alive)} of {len(started)} processes outlived the campaign'
+    finally:
+        for pid in started | _descendants(process.pid):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+        if process.poll() is None:
+            process.kill()
 
 
 def test_the_command_exits_2_naming_the_field(tmp_path, capsys):

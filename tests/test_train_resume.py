@@ -1,18 +1,38 @@
 """spacegnc train motion_sync killed mid-run: --resume goes on from the newest checkpoint and
-the log holds every episode once."""
+the log holds every episode once; a crafted checkpoint zip dropped into the run folder never
+runs its code."""
 
+import base64
 import csv
+import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
 import time
+import zipfile
 
 import yaml
 
 TINY = {'steps': 1024, 'n_envs': 2, 'episode_duration': 6.0, 'checkpoint_every': 128,
         'ppo': {'n_steps': 64, 'batch_size': 64, 'n_epochs': 1, 'hidden': [16, 16]},
         'imitation': {'rounds': 1, 'episodes_per_round': 2, 'epochs': 1}}
+
+
+class _CreatesFile:
+    def __init__(self, path):
+        self.path = str(path)
+
+    def __reduce__(self):
+        return (open, (self.path, 'w'))
+
+
+def _crafted_zip(path, marker):
+    """An SB3 checkpoint zip whose cloudpickled ``data`` would create ``marker`` on load."""
+    payload = base64.b64encode(pickle.dumps(_CreatesFile(marker))).decode()
+    with zipfile.ZipFile(path, 'w') as archive:
+        archive.writestr('data', json.dumps({'policy_class': {':serialized:': payload}}))
 
 
 def _train(config, out, *extra):
@@ -33,6 +53,10 @@ def test_a_killed_training_resumes_from_its_newest_checkpoint(tmp_path):
     os.killpg(process.pid, signal.SIGKILL)        # the trainer and its environment workers
     process.wait()
     assert not (out / 'policy.pt').exists()
+    marker = tmp_path / 'pwned'          # what the crafted zip's pickle would create
+    _crafted_zip(out / 'checkpoints' / 'ppo_999999.zip', marker)
+    (out / 'checkpoints' / 'ppo_999999.json').write_text(
+        '{"timesteps": 999999, "episodes": 1, "wall_s": 1.0}')
     done = subprocess.run(_train(config, out, '--resume'), capture_output=True, text=True,
                           timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -44,3 +68,4 @@ def test_a_killed_training_resumes_from_its_newest_checkpoint(tmp_path):
     assert steps == sorted(steps) and steps[-1] <= 1024
     meta = yaml.safe_load((out / 'policy.yaml').read_text())
     assert meta['ppo_timesteps'] == 1024     # 8 roll-outs of 64 steps x 2 envs
+    assert not marker.exists()

@@ -1,6 +1,7 @@
-"""``spacegnc bag info|play``: the ``bag`` subcommand (entry point ``spacegnc.commands``).
+"""``spacegnc bag info|play|repair``: the ``bag`` subcommand (entry point
+``spacegnc.commands``).
 
-``info`` reads the bag with the MCAP reader alone; ``play`` imports rclpy only when it plays.
+``info`` and ``repair`` use the MCAP reader alone; ``play`` imports rclpy only when it plays.
 """
 
 from __future__ import annotations
@@ -8,12 +9,27 @@ from __future__ import annotations
 import argparse
 import math
 
-from .reader import info
+from .reader import info, repair
 
 
 def bag_info(args: argparse.Namespace) -> int:
     """Print the bag's topics, types, counts and duration; exit 0 (2 on a bad bag)."""
     print(info(args.bag).describe())
+    return 0
+
+
+def bag_repair(args: argparse.Namespace) -> int:
+    """Rewrite an incomplete bag (killed recorder, damaged chunk) into a complete one of its
+    intact chunks, the damaged file kept as ``<name>.orig``; exit 0 (2 on a bad bag)."""
+    before = info(args.bag)
+    if before.complete:
+        print(f'{args.bag}: complete, nothing to repair')
+        return 0
+    after = repair(args.bag)
+    print(f'repaired {args.bag}: {after.message_count} messages on {len(after.topics)} topics '
+          f'kept ({before.problem}); the damaged file is kept as '
+          f'{", ".join(f.name + ".orig" for f in before.files)}')
+    print(after.describe())
     return 0
 
 
@@ -35,7 +51,7 @@ def bag_play(args: argparse.Namespace) -> int:
 
 
 def register(commands: argparse._SubParsersAction) -> None:
-    """Add ``bag info`` and ``bag play`` to the ``spacegnc`` subcommands."""
+    """Add ``bag info``, ``bag play`` and ``bag repair`` to the ``spacegnc`` subcommands."""
     bag = commands.add_parser('bag', help='read or replay a recorded bag (rosbag2 + MCAP)')
     bag_commands = bag.add_subparsers(dest='bag_command', required=True)
     info = bag_commands.add_parser('info', help="a bag's topics, types, counts and duration")
@@ -51,3 +67,8 @@ def register(commands: argparse._SubParsersAction) -> None:
     play.add_argument('--no-clock', action='store_true',
                       help="publish no /clock (neither the bag's nor a synthesised one)")
     play.set_defaults(handler=bag_play)
+    fix = bag_commands.add_parser(
+        'repair', help='rewrite a bag whose recorder was killed (or with a damaged chunk) into '
+        'a complete one of its intact chunks; the damaged file is kept as <name>.orig')
+    fix.add_argument('bag', help='rosbag2 directory of one MCAP file')
+    fix.set_defaults(handler=bag_repair)

@@ -4,14 +4,18 @@ A bag is a rosbag2 directory with MCAP storage (or one ``.mcap`` file). The MCAP
 truth: ``metadata.yaml`` is only consulted for the order of the files, so a bag whose recorder
 was killed (no footer, stale or missing metadata) reads from its MCAP alone.
 
-A complete file (footer and summary written) is read through its summary and indexes. An
-incomplete one is scanned from the start, chunk by chunk, checking each chunk's CRC, up to the
-first record that is cut off or corrupt: every complete chunk is read, and the reason the scan
-stopped is reported in :attr:`BagInfo.problem`.
+A closed file (footer and summary written) is read through its summary and chunk indexes, and
+every chunk's CRC is checked (``info`` too): a chunk damaged in the middle of a closed file makes
+the bag not complete, its reason in :attr:`BagInfo.problem`, and the reader yields the intact
+chunks around it. An unclosed one is scanned from the start, chunk by chunk, checking each
+chunk's CRC, up to the first record that is cut off or corrupt: every complete chunk is read, and
+the reason the scan stopped is reported. :func:`repair` (``spacegnc bag repair``) rewrites
+either into a complete bag of what is intact.
 """
 
 from __future__ import annotations
 
+import heapq
 import os
 import re
 import struct
@@ -22,9 +26,11 @@ from typing import IO, Any
 
 import yaml
 import zstandard
+from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile, McapError
+from mcap.opcode import Opcode
 from mcap.reader import SeekingReader
-from mcap.records import Channel, Chunk, Footer, Message, Schema, Statistics
+from mcap.records import Channel, Chunk, ChunkIndex, Footer, Message, Schema, Statistics
 from mcap.stream_reader import MAGIC_SIZE, StreamReader, breakup_chunk
 
 from . import metadata
@@ -36,6 +42,8 @@ _NO_FOOTER = 'no footer after the last complete record: never closed by its writ
 # What a cut-off or damaged MCAP raises while it is read: EndOfFile and friends (McapError),
 # CRC mismatches and bad UTF-8 (ValueError), short reads in struct, and the decompressors'.
 _DAMAGE = (McapError, ValueError, struct.error, EOFError, RuntimeError, zstandard.ZstdError)
+# And for one chunk read through the index: a damaged size field asking for all of memory.
+_CHUNK_DAMAGE = (*_DAMAGE, MemoryError, OverflowError)
 
 
 def info(bag: str | Path) -> BagInfo:
@@ -51,11 +59,12 @@ def info(bag: str | Path) -> BagInfo:
 def read_messages(bag: str | Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
     """Every message of ``bag`` (optionally only ``topics``), in log-time order.
 
-    Complete files are merged by log time through their indexes; an incomplete file is read
-    chunk by chunk, each chunk in log-time order (a recorder writes in receive order, so this is
-    the same order). Files follow one another (rosbag2 splits are consecutive in time).
+    Closed files are merged by log time through their chunk indexes, skipping a damaged chunk
+    (:func:`info` names it); an unclosed file is read chunk by chunk, each chunk in log-time
+    order (a recorder writes in receive order, so this is the same order), up to its first
+    damaged record. Files follow one another (rosbag2 splits are consecutive in time).
 
-    :raises BagError: naming the file, if it is not an MCAP file or a complete one is damaged.
+    :raises BagError: naming the file, if it is not an MCAP file.
     """
     wanted = None if topics is None else set(topics)
     for file in bag_files(Path(bag)):
@@ -83,9 +92,10 @@ def bag_files(path: Path) -> list[Path]:
 
 
 def repair(bag: str | Path) -> BagInfo:
-    """Rewrite an incomplete bag (recorder killed) into a complete one; return its summary.
+    """Rewrite an incomplete bag (recorder killed, or a damaged chunk) into a complete one;
+    return its summary (``spacegnc bag repair``).
 
-    Every message of the complete chunks is copied, bytes untouched, with its topic's schema
+    Every message of the intact chunks is copied, bytes untouched, with its topic's schema
     and QoS, into a new MCAP with summary and footer, and ``metadata.yaml`` is rebuilt, so
     that any reader (rosbags, ``ros2 bag``) opens it. The damaged file is kept beside it as
     ``<name>.orig``. A complete bag is left as it is.
@@ -148,6 +158,26 @@ class _Scan:
 def _scan(file: Path) -> _Scan:
     with _open(file) as stream:
         summary = _summary(file, stream)
+        if summary is not None and summary.chunk_indexes:
+            scan = _Scan(file, True, '', dict(summary.schemas), dict(summary.channels))
+            damaged = []
+            for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+                try:
+                    records = _indexed_chunk(stream, index)
+                except _CHUNK_DAMAGE as exc:
+                    damaged.append(f'the chunk at byte {index.chunk_start_offset} is damaged '
+                                   f'({_reason(exc)})')
+                    continue
+                for record in records:
+                    if isinstance(record, Message):
+                        scan.saw(record)
+            if damaged:
+                scan.complete = False
+                scan.problem = (f'{"; ".join(damaged[:3])}'
+                                + (f' and {len(damaged) - 3} more' if len(damaged) > 3 else '')
+                                + f' ({len(summary.chunk_indexes) - len(damaged)} of '
+                                f'{len(summary.chunk_indexes)} chunks intact)')
+            return scan
         if summary is not None and summary.statistics is not None:
             stats: Statistics = summary.statistics
             return _Scan(file, True, '', dict(summary.schemas), dict(summary.channels),
@@ -165,15 +195,13 @@ def _file_messages(file: Path, wanted: set[str] | None) -> Iterator[BagMessage]:
     with _open(file) as stream:
         summary = _summary(file, stream)
         if summary is not None and summary.chunk_indexes:
-            reader = SeekingReader(stream, validate_crcs=True,
-                                   record_size_limit=file.stat().st_size)
-            try:
-                for schema, channel, message in reader.iter_messages(
-                        topics=None if wanted is None else sorted(wanted)):
-                    yield BagMessage(channel.topic, schema.name if schema else '',
-                                     message.log_time, message.data)
-            except _DAMAGE as exc:
-                raise BagError(f'{file}: damaged MCAP file: {_reason(exc)}') from None
+            for message in _indexed_messages(stream, summary.chunk_indexes):
+                channel = summary.channels.get(message.channel_id)
+                if channel is None or (wanted is not None and channel.topic not in wanted):
+                    continue
+                schema = summary.schemas.get(channel.schema_id)
+                yield BagMessage(channel.topic, schema.name if schema else '', message.log_time,
+                                 message.data)
             return
         scan = _Scan(file, complete=False)
         for record in _records(file, stream, scan):
@@ -184,6 +212,43 @@ def _file_messages(file: Path, wanted: set[str] | None) -> Iterator[BagMessage]:
                 schema = scan.schemas.get(channel.schema_id)
                 yield BagMessage(channel.topic, schema.name if schema else '', record.log_time,
                                  record.data)
+
+
+def _indexed_chunk(stream: IO[bytes], index: ChunkIndex) -> list[Any]:
+    """The records of the chunk ``index`` points at, its CRC checked; one of
+    :data:`_CHUNK_DAMAGE` when the bytes there are not that chunk, intact."""
+    stream.seek(index.chunk_start_offset)
+    head = stream.read(9)
+    if len(head) < 9:
+        raise EndOfFile()
+    opcode, length = head[0], struct.unpack('<Q', head[1:])[0]
+    if opcode != Opcode.CHUNK or length != index.chunk_length - 9:
+        raise ValueError(f'no chunk record of {index.chunk_length} bytes at its offset')
+    chunk = Chunk.read(ReadDataStream(stream))
+    if (chunk.uncompressed_size != index.uncompressed_size
+            or len(chunk.data) != index.compressed_size):
+        raise ValueError('its sizes differ from its index entry')
+    return breakup_chunk(chunk, validate_crc=True)
+
+
+def _indexed_messages(stream: IO[bytes], indexes: Iterable[ChunkIndex]) -> Iterator[Message]:
+    """The messages of the intact chunks, in log-time order (ties: file order), as mcap's
+    seeking reader merges them; a damaged chunk is skipped."""
+    queue: list[tuple[int, int, int, int, Any]] = [
+        (index.message_start_time, 0, index.chunk_start_offset, 0, index) for index in indexes]
+    heapq.heapify(queue)
+    while queue:
+        _, kind, offset, _, item = heapq.heappop(queue)
+        if kind == 1:
+            yield item
+            continue
+        try:
+            records = _indexed_chunk(stream, item)
+        except _CHUNK_DAMAGE:
+            continue
+        for number, record in enumerate(records):
+            if isinstance(record, Message):
+                heapq.heappush(queue, (record.log_time, 1, offset, number, record))
 
 
 def _open(file: Path) -> IO[bytes]:

@@ -46,10 +46,12 @@ class TopicInfo:
 class BagInfo:
     """Summary of a bag.
 
-    :param complete: every file was closed by its writer (footer and summary present); ``False``
-        after the recorder was killed, in which case counts and times cover the complete chunks,
-        which is what the reader can still read.
-    :param problem: why an incomplete file stops where it does (``''`` when complete).
+    :param complete: every file was closed by its writer (footer and summary present) and every
+        chunk is intact (its CRC checks); ``False`` after the recorder was killed or with a
+        damaged chunk, in which case counts and times cover the intact chunks, which is what the
+        reader can still read (and what ``spacegnc bag repair`` keeps).
+    :param problem: why an incomplete file stops where it does, or which of its chunks are
+        damaged (``''`` when complete).
     """
 
     path: Path
@@ -79,7 +81,8 @@ class BagInfo:
     def describe(self) -> str:
         """Human-readable summary, like ``ros2 bag info``."""
         state = 'complete' if self.complete else (
-            f'INCOMPLETE ({self.problem}); counts and times are those of the complete chunks')
+            f'INCOMPLETE ({self.problem}); counts and times are those of the intact chunks '
+            '(spacegnc bag repair keeps them in a complete bag)')
         size = sum(f.stat().st_size for f in self.files if f.is_file())
         lines = [
             f'Bag:         {self.path}',

@@ -11,20 +11,41 @@ critical path (``control_loop``) at that priority, the others ten below. A node 
 it blocks instead of being time-sliced against the listeners off the loop, so on two cores the
 tick's chain of wake-ups no longer waits behind them (``benchmarks/graph_episode.py``). It needs
 the right to (root, CAP_SYS_NICE or an rtprio limit); without it the graph refuses to start.
+
+Nodes die with their launcher: each is started asking the kernel for SIGKILL when the process
+that started it dies (``prctl(PR_SET_PDEATHSIG)``, Linux), so a launcher killed by SIGKILL (a
+``spacegnc launch``, or a campaign worker) leaves no graph running on.
+
+Domains. A ``ROS_DOMAIN_ID`` given is checked to be in 0..232: Fast DDS on one host maps domain
+``d`` to the UDP ports ``7400 + 250 d`` (discovery multicast) up to ``7400 + 250 d + 249``
+(unicast: ``7410 + 250 d + 2 p`` for participant ``p``), past 65535 above 232. With none given
+the graph takes a *free* domain, in random order from 1..232 (or the ``SPACEGNC_DOMAIN_IDS``
+range, e.g. ``140-150``, to keep a test suite's graphs apart): one where no socket of this host
+(this network namespace) is bound to any of the domain's ports, read from ``/proc/net/udp`` and
+``/proc/net/udp6`` (off Linux: the domain's participant-0 unicast port can be bound on
+loopback), and that no other spacegnc graph has claimed: a graph holds an exclusive ``flock`` on
+``<tmp>/spacegnc-domains/<d>.lock`` from the pick to its end, so graphs started at the same
+instant (a campaign's workers) never share one before their nodes bind its ports. A ``--domain-id``
+given is used as it is (e.g. to join rviz on purpose).
 """
 
 from __future__ import annotations
 
 import argparse
+import ctypes
+import fcntl
 import json
 import os
 import random
 import signal
+import socket
 import subprocess
+import sys
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import ClassVar
+from typing import IO, ClassVar
 
 import yaml
 from spacegnc_util.core.dataclass_io import to_dict
@@ -60,11 +81,11 @@ def write_episode_file(setup: EpisodeSetup, run_dir: Path) -> Path:
 
 def launch_options(args: argparse.Namespace) -> dict:
     """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id``, ``--record``
-    and ``--rt-priority`` (a fresh domain when none is given)."""
+    and ``--rt-priority`` (a free domain when none is given); a bad one is a ValueError."""
     options = {'record': Path(args.record).resolve() if args.record else None,
                'rt_priority': args.rt_priority}
     if args.domain_id is not None:
-        options['domain_id'] = args.domain_id
+        options['domain_id'] = check_domain_id(args.domain_id)
     return options
 
 
@@ -83,10 +104,154 @@ def check_rt_priority(priority: int) -> None:
                          f'CAP_SYS_NICE or an rtprio limit): {probe.stderr.strip()}')
 
 
+#: The largest ROS_DOMAIN_ID Fast DDS can use on one host (its ports stay below 65536).
+MAX_DOMAIN_ID = 232
+#: The RTPS port mapping Fast DDS uses: domain ``d`` owns ports ``PORT_BASE + DOMAIN_GAIN d``
+#: up to ``+ DOMAIN_GAIN - 1``; participant ``p``'s metatraffic unicast is ``+ 10 + 2 p``.
+PORT_BASE, DOMAIN_GAIN = 7400, 250
+#: Environment variable restricting the domains a graph picks from (``LOW-HIGH``).
+DOMAIN_RANGE_VARIABLE = 'SPACEGNC_DOMAIN_IDS'
+
+
+def check_domain_id(domain_id: object) -> int:
+    """``domain_id`` if it is an integer in 0..232; else a ValueError naming ``domain_id``."""
+    if isinstance(domain_id, bool) or not isinstance(domain_id, int) or not (
+            0 <= domain_id <= MAX_DOMAIN_ID):
+        raise ValueError(f'domain_id: must be an integer in 0..{MAX_DOMAIN_ID} (Fast DDS on '
+                         f'one host uses UDP ports {PORT_BASE} + {DOMAIN_GAIN} * id), got '
+                         f'{domain_id!r}')
+    return domain_id
+
+
+def domain_ports(domain_id: int) -> range:
+    """The UDP ports Fast DDS participants of ``domain_id`` bind on this host."""
+    first = PORT_BASE + DOMAIN_GAIN * domain_id
+    return range(first, first + DOMAIN_GAIN)
+
+
+def bound_udp_ports() -> set[int] | None:
+    """Local ports of every UDP socket of this network namespace (``/proc/net/udp``, ``udp6``);
+    ``None`` where those tables cannot be read."""
+    ports: set[int] = set()
+    read = False
+    for table in ('/proc/net/udp', '/proc/net/udp6'):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        read = True
+        for line in lines:
+            fields = line.split()
+            if len(fields) > 1 and ':' in fields[1]:
+                ports.add(int(fields[1].rsplit(':', 1)[1], 16))
+    return ports if read else None
+
+
+def domain_in_use(domain_id: int, bound: set[int] | None = None) -> bool:
+    """Whether a live participant (any socket) holds one of the domain's ports on this host."""
+    bound = bound_udp_ports() if bound is None else bound
+    if bound is not None:
+        return any(port in bound for port in domain_ports(domain_id))
+    probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:        # no tables: participant 0's metatraffic unicast port, as Fast DDS binds it
+        probe.bind(('127.0.0.1', PORT_BASE + DOMAIN_GAIN * domain_id + 10))
+    except OSError:
+        return True
+    finally:
+        probe.close()
+    return False
+
+
+def domain_candidates() -> list[int]:
+    """The domains a graph may pick, in random order: 1..232, or ``SPACEGNC_DOMAIN_IDS``."""
+    text = os.environ.get(DOMAIN_RANGE_VARIABLE, '').strip()
+    low, high = 1, MAX_DOMAIN_ID
+    if text:
+        first, _, last = text.partition('-')
+        try:
+            low, high = int(first), int(last or first)
+        except ValueError:
+            raise ValueError(f'{DOMAIN_RANGE_VARIABLE}: expected LOW-HIGH (e.g. 140-150), got '
+                             f'{text!r}') from None
+        for value in (low, high):
+            check_domain_id(value)
+        if low > high:
+            raise ValueError(f'{DOMAIN_RANGE_VARIABLE}: {low} > {high}')
+    candidates = list(range(low, high + 1))
+    random.SystemRandom().shuffle(candidates)
+    return candidates
+
+
+def _claim_file(domain_id: int) -> IO[str] | None:
+    """An exclusive lock on ``<tmp>/spacegnc-domains/<d>.lock`` (held until closed), or None if
+    another process holds it. Where no lock can be made the ports check alone decides."""
+    folder = Path(tempfile.gettempdir()) / 'spacegnc-domains'
+    try:
+        if not folder.is_dir():
+            folder.mkdir(exist_ok=True)
+            folder.chmod(0o1777)        # every user's graphs claim here (sticky, like /tmp)
+        stream = (folder / f'{domain_id}.lock').open('a')
+    except OSError:
+        return _NO_LOCK
+    try:
+        fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        stream.close()
+        return None
+    return stream
+
+
+class _NoLock:
+    """Stands for a claim where no lock file can be made (nothing to release)."""
+
+    def close(self) -> None:
+        pass
+
+
+_NO_LOCK = _NoLock()
+
+
+def claim_free_domain() -> tuple[int, IO[str]]:
+    """A free domain (see the module docstring) and the claim to close when its graph ends.
+
+    :raises ValueError: naming ``domain_id`` when every candidate is in use.
+    """
+    bound = bound_udp_ports()
+    candidates = domain_candidates()
+    for domain_id in candidates:
+        if domain_in_use(domain_id, bound):
+            continue
+        claim = _claim_file(domain_id)
+        if claim is None:
+            continue
+        if domain_in_use(domain_id):      # bound since the first look: leave it
+            claim.close()
+            continue
+        return domain_id, claim
+    raise ValueError(f'domain_id: no free ROS domain among {min(candidates)}..'
+                     f'{max(candidates)} (every one has a participant or a spacegnc graph)')
+
+
 def fresh_domain_id() -> int:
-    """A DDS domain for one episode, at random in 1..232 (0 is everyone's default; Fast DDS
-    maps ids above 232 to ports past 65535). Episodes that must never meet pass their own."""
-    return random.SystemRandom().randint(1, 232)
+    """A domain no live participant uses and no spacegnc graph has claimed, now (not claimed
+    by this call: a graph given it explicitly shares it with whoever picks it next)."""
+    domain_id, claim = claim_free_domain()
+    claim.close()
+    return domain_id
+
+
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_launcher(launcher: int) -> None:
+    """In a node process before it runs (``preexec_fn``): SIGKILL when the launcher dies."""
+    if sys.platform.startswith('linux'):
+        _LIBC.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        if os.getppid() != launcher:      # the launcher died before the prctl
+            os._exit(1)
+
+
+_LIBC = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith('linux') else None
 
 
 @dataclass
@@ -107,7 +272,7 @@ class EpisodeGraph:
 
     setup: EpisodeSetup
     run_dir: Path
-    domain_id: int = field(default_factory=fresh_domain_id)
+    domain_id: int | None = None       # None: a free one, claimed until the run ends
     mode: str = 'lockstep'
     namespace: str = ''
     record: Path | None = None
@@ -115,6 +280,7 @@ class EpisodeGraph:
     node_params: dict[str, tuple[str, ...]] = field(default_factory=dict)
     rt_priority: int = 0
     _processes: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
+    _claim: IO[str] | None = field(default=None, init=False, repr=False)
 
     #: The node table this graph starts from.
     nodes: ClassVar[tuple[NodeSpec, ...]] = EPISODE_GRAPH
@@ -124,6 +290,10 @@ class EpisodeGraph:
     def __post_init__(self) -> None:
         if self.rt_priority:
             check_rt_priority(self.rt_priority)
+        if self.domain_id is None:
+            self.domain_id, self._claim = claim_free_domain()
+        else:
+            check_domain_id(self.domain_id)
 
     def run(self, timeout: float) -> GraphResult:
         """Run to the verdict (or ``timeout`` wall seconds); always stops every process."""
@@ -137,6 +307,7 @@ class EpisodeGraph:
             cause = self._wait(result_file, start + timeout)
         finally:
             self.stop()
+            self.release_domain()
         result = json.loads(result_file.read_text()) if result_file.is_file() else None
         return GraphResult(result, cause, self._logs(), time.monotonic() - start)
 
@@ -174,10 +345,18 @@ class EpisodeGraph:
             priority = self.rt_priority - 10 * (label not in self.control_loop)
             command = ['chrt', '-f', str(priority), *command]
         log = (self.run_dir / f'{label}.log').open('w')
+        launcher = os.getpid()
         self._processes[label] = subprocess.Popen(
-            command, env=env, stdout=log,
-            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+            command, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            start_new_session=True, preexec_fn=lambda: _die_with_launcher(launcher))
         log.close()
+
+    def release_domain(self) -> None:
+        """Let other graphs pick this graph's domain again (a picked one; the end of the
+        process does it too)."""
+        if self._claim is not None:
+            self._claim.close()
+            self._claim = None
 
     def _wait(self, result_file: Path, deadline: float) -> str:
         while time.monotonic() < deadline:

@@ -17,7 +17,7 @@ import yaml
 
 
 def _mc(args: argparse.Namespace) -> int:
-    from .campaign import Options, load_campaign, run_campaign
+    from .campaign import Options, check_options, load_campaign, run_campaign
     from .core.results import read_rows
 
     values = dict(_assignment(text) for text in args.set)
@@ -26,12 +26,15 @@ def _mc(args: argparse.Namespace) -> int:
     campaign = load_campaign(args.scenario, seed=args.seed, guidance=args.guidance,
                              values=values)
     runs = campaign.runs if args.runs is None else args.runs
-    if runs < 1 or (args.only is not None and not 0 <= args.only):
-        raise ValueError(f'runs: need at least one run (--runs {runs}, --only {args.only})')
+    if args.only is None and runs < 1:
+        raise ValueError(f'runs: need at least one run, got {runs}')
+    runs = max(runs, 1)             # --only redoes one run, whatever the file's count
     cores = os.cpu_count() or 1
-    workers = args.workers or (cores if args.backend == 'inproc' else max(1, cores // 2))
-    if workers < 1:
-        raise ValueError(f'workers: must be >= 1, got {workers}')
+    workers = args.workers if args.workers is not None else (
+        cores if args.backend == 'inproc' else max(1, cores // 2))
+    options = Options(runs=runs, backend=args.backend, workers=workers, ray=args.ray,
+                      record=args.record, resume=args.resume, only=args.only)
+    check_options(campaign, options)       # bad input: exit 2 before anything is written
     name = campaign.name if args.only is None else f'{campaign.name}_run{args.only}'
     out = Path(args.out or Path('results/mc') / name)
     print(f'campaign {campaign.name}: {campaign.system}, {campaign.guidance} guidance, '
@@ -40,9 +43,7 @@ def _mc(args: argparse.Namespace) -> int:
           + f', {args.backend} backend on ' + (f'Ray ({args.ray})' if args.ray
                                                else f'{workers} worker(s)') + f' -> {out}')
     try:
-        rate = run_campaign(campaign, out, Options(
-            runs=runs, backend=args.backend, workers=workers, ray=args.ray, record=args.record,
-            resume=args.resume, only=args.only))
+        rate = run_campaign(campaign, out, options)
     except KeyboardInterrupt:
         print(f'interrupted: finished runs are in {out}/results.csv; continue with --resume')
         return 130

@@ -28,18 +28,25 @@ from episode_loop.tasks.motion_sync import (
 from spacegnc_util.core.dataclass_io import load_yaml
 
 from .figures import plot_ee_errors
+from .motion_sync_system import check_duration
 
 
 def scenario(args: argparse.Namespace) -> MotionSyncScenario:
     """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
     omega = args.omega_deg
+    if args.seed < 0:
+        raise ValueError(f'seed: must be an integer >= 0, got {args.seed}')
+    if args.duration is not None:
+        check_duration(args.duration)
     if args.scenario == 'motion_sync':
         drawn = sample_scenario(np.random.default_rng(args.seed))
         omega = 1.0 if omega is None else omega
     else:
         drawn = load_yaml(MotionSyncScenario, args.scenario, 'scenario')
     overrides = {'omega_trg_deg': omega, 'duration': args.duration}
-    return replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
+    chosen = replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
+    check_duration(chosen.duration)
+    return chosen
 
 
 def region(thresholds: Thresholds) -> str:
@@ -93,14 +100,23 @@ def launch(args: argparse.Namespace) -> int:
         print(f'verdict: FAILURE (no verdict: {outcome.cause}); see the node logs in {out}')
         return 1
     result = outcome.result
-    print(f'{chosen.duration:.1f} s simulated in {outcome.wall:.1f} s wall '
-          f'({chosen.duration / outcome.wall:.1f}x real time)')
+    simulated = simulated_time(result)
+    early = '' if simulated >= chosen.duration - 1.0 / chosen.monitor_rate_hz - 1e-6 else (
+        f' (stopped before its {chosen.duration:.1f} s)')
+    print(f'{simulated:.1f} s simulated{early} in {outcome.wall:.1f} s wall '
+          f'({simulated / max(outcome.wall, 1e-9):.1f}x real time)')
     if result['success']:
         print(f'verdict: SUCCESS: inside {region(chosen.thresholds)} from '
               f'{result["first_entry"]:.1f} s, longest stay {result["longest_inside"]:.1f} s')
         return 0
     print(f'verdict: FAILURE ({result["cause"]}): longest stay {result["longest_inside"]:.1f} s')
     return 1
+
+
+def simulated_time(result: dict) -> float:
+    """How far the graph's episode got, s: the monitor's last sample (0 without one)."""
+    t = result.get('t') or []
+    return float(t[-1]) if t else 0.0
 
 
 def _write_series(result: EpisodeResult, path: Path) -> None:

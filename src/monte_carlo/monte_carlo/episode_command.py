@@ -57,7 +57,9 @@ def register_launch(commands: argparse._SubParsersAction) -> None:
         'launch', help='one episode as the ROS graph: every node its own process')
     _scenario_arguments(launch, 'results/launch', 'folder for the episode file and node logs')
     launch.add_argument('--record', help='record every topic to this rosbag2 directory')
-    launch.add_argument('--domain-id', type=int, help='ROS_DOMAIN_ID (default: a fresh one)')
+    launch.add_argument('--domain-id', type=int, metavar='0-232',
+                        help='ROS_DOMAIN_ID (default: a free one: no live participant on its '
+                        'ports, no other spacegnc graph on it)')
     launch.add_argument('--mode', choices=('lockstep', 'realtime'), default='lockstep',
                         help='lockstep: the plant steps when the efforts of the tick arrive; '
                         'realtime: on the wall clock, with a deadline on the controller')

@@ -31,6 +31,16 @@ from .core.scenario_file import CampaignSpec, RunSpec, merge
 #: Sample rate of the error series kept for the envelope figure, Hz.
 SERIES_RATE_HZ = 1.0
 
+#: The longest episode a campaign or ``spacegnc episode``/``launch`` runs, s: a simulated day
+#: (paper 000's episodes are 420 s); beyond it a run would not end in any useful time.
+MAX_DURATION_S = 86_400.0
+
+
+def check_duration(duration: float, name: str = 'duration') -> None:
+    """A ValueError naming ``name`` unless ``duration`` is at most :data:`MAX_DURATION_S`."""
+    require(duration <= MAX_DURATION_S, name,
+            f'must be <= {MAX_DURATION_S:g} s (a simulated day), got {duration:g}')
+
 
 def scenario_of(spec: RunSpec) -> MotionSyncScenario:
     """The run's scenario (see the module docstring)."""
@@ -40,10 +50,19 @@ def scenario_of(spec: RunSpec) -> MotionSyncScenario:
 def build_scenario(campaign: CampaignSpec, parameters: Mapping[str, Any],
                    rng: np.random.Generator) -> MotionSyncScenario:
     base = from_dict(MotionSyncScenario, dict(parameters), 'scenario')
+    check_duration(base.duration, 'scenario.duration')
     if campaign.randomisation is None:
         return base
     drawn = TASK.sample(rng, randomisation(campaign), base)
     return from_dict(MotionSyncScenario, merge(to_dict(drawn), _dotted(parameters)), 'scenario')
+
+
+def check_runnable(scenario: MotionSyncScenario) -> EpisodeSetup:
+    """The scenario's setup, once its plant builds (a lock on a joint the arm lacks, a state
+    that does not fit the model): what a run would find only when it starts."""
+    setup = TASK.setup(scenario)
+    setup.plant.build()
+    return setup
 
 
 def randomisation(campaign: CampaignSpec) -> Randomisation:
@@ -102,13 +121,14 @@ class MotionSyncSystem:
         """Build the scenario with every distribution at each of its extremes."""
         randomisation(campaign)
         rng = np.random.default_rng(0)
-        setup = TASK.setup(build_scenario(campaign, campaign.parameters({}), rng))
+        setup = check_runnable(build_scenario(campaign, campaign.parameters({}), rng))
         guidance_setup(setup.guidance, campaign.guidance)
         firsts = {name: d.extremes()[0] for name, d in campaign.distributions.items()}
         for name, distribution in campaign.distributions.items():
             for value in distribution.extremes():
                 try:
-                    build_scenario(campaign, campaign.parameters({**firsts, name: value}), rng)
+                    check_runnable(build_scenario(
+                        campaign, campaign.parameters({**firsts, name: value}), rng))
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
 

@@ -1,15 +1,26 @@
 """Where a campaign's batches run: local worker processes, or the workers of a Ray cluster.
 
 Both run :func:`execute` on one batch of :class:`RunSpec` and hand back its rows as batches
-finish, in completion order. A worker imports the system once (its first batch) and keeps it;
-a run that raises becomes a failed row with its traceback, never a lost campaign.
+finish, in completion order, taking the batches from an iterator as they go (a bounded number in
+flight). A worker imports the system once (its first batch) and keeps it; a run that raises
+becomes a failed row with its traceback, never a lost campaign.
+
+Local workers die with their campaign: each asks the kernel for SIGKILL when the process that
+started it dies (``prctl(PR_SET_PDEATHSIG)`` on Linux, :func:`die_with_parent`), so a campaign
+killed by SIGKILL (no ``finally`` runs) leaves no worker finishing its run, and the
+multiprocessing resource tracker, whose pipe the workers hold, exits with them. The graph
+nodes a ``ros`` run starts do the same with their worker (``episode_loop.graph``).
 """
 
 from __future__ import annotations
 
+import ctypes
+import os
+import signal
+import sys
 import time
 import traceback
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
@@ -41,10 +52,27 @@ def execute(system_name: str, runs: Sequence[RunSpec]) -> list[dict]:
     return [by_run[spec.index] for spec in runs]
 
 
-def run_local(system_name: str, batches: Sequence[Sequence[RunSpec]],
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent: int, signum: int = signal.SIGKILL) -> None:
+    """Have the kernel send ``signum`` to this process when its parent (the thread that forked
+    it) dies; if ``parent`` is already gone, die now. A no-op off Linux."""
+    if not sys.platform.startswith('linux'):
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(PR_SET_PDEATHSIG, int(signum), 0, 0, 0) != 0:
+        raise OSError(ctypes.get_errno(), 'prctl(PR_SET_PDEATHSIG) failed')
+    if os.getppid() != parent:          # the parent died before the prctl: too late to ask
+        os.kill(os.getpid(), signum)
+
+
+def run_local(system_name: str, batches: Iterable[Sequence[RunSpec]],
               workers: int) -> Iterator[list[dict]]:
-    """Batches on ``workers`` local processes (at most ``workers`` batches in flight)."""
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    """Batches on ``workers`` local processes (at most ``workers`` batches in flight), each
+    worker killed by the kernel if this process dies."""
+    with ProcessPoolExecutor(max_workers=workers, initializer=die_with_parent,
+                             initargs=(os.getpid(),)) as pool:
         pending = iter(batches)
         running = set()
         try:
@@ -64,10 +92,11 @@ def run_local(system_name: str, batches: Sequence[Sequence[RunSpec]],
                 future.cancel()
 
 
-def run_ray(system_name: str, batches: Sequence[Sequence[RunSpec]],
+def run_ray(system_name: str, batches: Iterable[Sequence[RunSpec]],
             address: str) -> Iterator[list[dict]]:
     """Batches as Ray tasks on the cluster at ``address`` (``auto``: the running one, or the
-    instance this process already started with ``ray.init``); one CPU per task."""
+    instance this process already started with ``ray.init``); one CPU per task, at most two
+    tasks per cluster CPU in flight."""
     import ray  # only campaigns that ask for a cluster pay for importing Ray
     if not ray.is_initialized():
         try:
@@ -75,9 +104,15 @@ def run_ray(system_name: str, batches: Sequence[Sequence[RunSpec]],
         except (ConnectionError, RuntimeError, ValueError) as exc:
             raise ValueError(f'ray: cannot join the cluster at {address!r}: {exc}') from None
     task = ray.remote(num_cpus=1)(execute)
-    running = [task.remote(system_name, batch) for batch in batches]
+    limit = max(1, 2 * int(ray.cluster_resources().get('CPU', 1)))
+    pending = iter(batches)
+    running: list = []
     try:
-        while running:
+        while True:
+            while len(running) < limit and (batch := next(pending, None)) is not None:
+                running.append(task.remote(system_name, batch))
+            if not running:
+                return
             finished, running = ray.wait(running, num_returns=1)
             yield ray.get(finished[0])
     finally:

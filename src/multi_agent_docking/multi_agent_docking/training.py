@@ -65,7 +65,14 @@ from .core.config import (
 from .core.evaluation import evaluate
 from .core.lqr import LqrController
 from .core.observation import OBS_SIZE, STATE_SIZE
-from .core.policy import ACTION_SIZE, HIDDEN, PolicyController, load_actor, make_actor
+from .core.policy import (
+    ACTION_SIZE,
+    HIDDEN,
+    PolicyController,
+    load_actor,
+    make_actor,
+    save_actor,
+)
 from .core.train_sim import TrainingSim
 from .env import DockingEnv
 from .figures import plot_training_curve
@@ -387,7 +394,7 @@ def export(policy: ProbabilisticActor, cfg: TrainConfig, out: Path, rows: list[d
     folder = out / 'policy'
     folder.mkdir(exist_ok=True)
     for i, actor in enumerate(export_actors(policy)):
-        torch.save(actor.state_dict(), folder / f'actor_{i}.pt')
+        save_actor(folder / f'actor_{i}.pt', actor)
     plot_training_curve(rows, folder / 'curve.png')
     _write_log(folder / 'curve.csv', rows)
     meta = {'train_config': asdict(cfg), 'seed': cfg.seed, 'frames': frames,

@@ -5,8 +5,16 @@ pickled code runs on load)::
 
     {'format': 'spacegnc-policy/1',
      'meta': {'observation_size': 33, 'action_size': 7, 'hidden': [300, 300, 300],
-              'activation': 'tanh', 'max_joint_rate': 0.06, ...provenance...},
+              'activation': 'tanh', 'max_joint_rate': 0.06, ...provenance...,
+              'digest': 'sha256:<hex>'},
      'actor': {<state_dict of ActorNetwork>}}
+
+``meta.digest`` is the SHA-256 of the format, the rest of the metadata (canonical JSON) and every
+actor tensor (name, dtype, shape, bytes): a file damaged on disk or in transit (bytes flipped in a
+weight, the zip's entries do not check it) is refused at load, not flown. A digest is integrity,
+not authorship: whoever can write a file can write its digest, so the loader also checks that
+the policy fits the task (:func:`check_fit`: the observation it was trained on, one action per
+arm joint, a joint-rate bound within the arm's velocity limits).
 
 Only the actor's mean is kept: deployment acts with the mean action (paper 000), so the
 Gaussian's log-std and the critic stay in the training checkpoints. ``PolicyGuidance`` wraps a
@@ -18,6 +26,9 @@ in-process runner, the Gymnasium env and the guidance node all feed it the one o
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,7 +41,7 @@ from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
 from torch import nn
 
-from .observation import OBSERVATION_SIZE, build_observation
+from .observation import OBSERVATION_LAYOUT, OBSERVATION_SIZE, build_observation
 
 FORMAT = 'spacegnc-policy/1'
 ACTIVATIONS = {'tanh': nn.Tanh, 'relu': nn.ReLU}
@@ -80,13 +91,28 @@ class Policy:
         return np.clip(mean.numpy().astype(np.float64), -1.0, 1.0)
 
 
+def policy_digest(meta: dict[str, Any], actor_state: dict[str, torch.Tensor]) -> str:
+    """``sha256:<hex>`` of the format, ``meta`` (less its ``digest``) and the actor's tensors."""
+    sha = hashlib.sha256(FORMAT.encode() + b'\n')
+    rest = {key: value for key, value in meta.items() if key != 'digest'}
+    sha.update(json.dumps(rest, sort_keys=True, separators=(',', ':'), default=repr).encode())
+    for name in sorted(actor_state):
+        tensor = actor_state[name].detach().cpu().contiguous()
+        sha.update(f'\n{name} {tensor.dtype} {list(tensor.shape)}\n'.encode())
+        sha.update(tensor.reshape(-1).view(torch.uint8).numpy().tobytes())
+    return f'sha256:{sha.hexdigest()}'
+
+
 def save_policy(path: Path, actor_state: dict[str, torch.Tensor], meta: dict[str, Any]) -> Path:
-    """Write a policy file (weights and plain metadata only); checked by loading it back."""
+    """Write a policy file (weights, plain metadata and their digest); checked by loading it
+    back."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     state = {key: value.detach().cpu().clone() for key, value in actor_state.items()}
+    meta = {key: value for key, value in meta.items() if key != 'digest'}
+    meta['digest'] = policy_digest(meta, state)
     tmp = path.with_suffix(path.suffix + '.tmp')
-    torch.save({'format': FORMAT, 'meta': dict(meta), 'actor': state}, tmp)
+    torch.save({'format': FORMAT, 'meta': meta, 'actor': state}, tmp)
     tmp.replace(path)
     load_policy(path)
     return path
@@ -105,6 +131,10 @@ def load_policy(path: str | Path) -> Policy:
     return _read_policy(path, stat.st_ino, stat.st_mtime_ns, stat.st_size)
 
 
+#: The widest hidden layer a policy file may ask for (the shipped one is 300 wide).
+MAX_HIDDEN = 4096
+
+
 @functools.lru_cache(maxsize=8)
 def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     """``load_policy`` of one version of the file (the stat fields are the cache key)."""
@@ -117,29 +147,102 @@ def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     if not isinstance(data, dict) or data.get('format') != FORMAT:
         raise ValueError(f'{where}: format is not {FORMAT!r}')
     meta, state = data.get('meta'), data.get('actor')
-    if not isinstance(meta, dict) or not isinstance(state, dict):
-        raise ValueError(f"{where}: needs a 'meta' dict and an 'actor' state dict")
+    if not isinstance(meta, dict) or not isinstance(state, dict) or not all(
+            isinstance(k, str) and isinstance(v, torch.Tensor) for k, v in state.items()):
+        raise ValueError(f"{where}: needs a 'meta' dict and an 'actor' dict of tensors")
+    if 'digest' not in meta:
+        raise ValueError(f'{where}: meta.digest is missing (a file from before policy files '
+                         'carried their digest, or not written by save_policy)')
+    try:
+        digest = policy_digest(meta, state)
+    except Exception as exc:    # metadata that is not plain data, a tensor of no byte view
+        raise ValueError(f'{where}: cannot compute the digest ({type(exc).__name__}: {exc})'
+                         ) from None
+    if meta['digest'] != digest:
+        raise ValueError(f'{where}: meta.digest does not match the weights and metadata '
+                         '(the file is damaged or was edited)')
     for key in ('observation_size', 'action_size', 'hidden', 'activation', 'max_joint_rate'):
         if key not in meta:
             raise ValueError(f'{where}: meta.{key} is missing')
-    if meta['observation_size'] != OBSERVATION_SIZE:
-        raise ValueError(f'{where}: meta.observation_size is {meta["observation_size"]}, '
-                         f'this guidance builds {OBSERVATION_SIZE}')
-    if meta['activation'] not in ACTIVATIONS:
-        raise ValueError(f'{where}: meta.activation {meta["activation"]!r} is not one of '
-                         f'{sorted(ACTIVATIONS)}')
-    if not float(meta['max_joint_rate']) > 0.0:
-        raise ValueError(f'{where}: meta.max_joint_rate must be > 0')
-    actor = ActorNetwork(int(meta['observation_size']), int(meta['action_size']),
-                         [int(h) for h in meta['hidden']], meta['activation'])
+    _check_meta(where, meta)
+    hidden = [int(h) for h in meta['hidden']]
+    expected = _actor_shapes(int(meta['observation_size']), int(meta['action_size']), hidden)
+    shapes = {key: tuple(value.shape) for key, value in state.items()}
+    if shapes != expected:
+        wrong = sorted(set(shapes) ^ set(expected)) or sorted(
+            key for key in shapes if shapes[key] != expected[key])
+        raise ValueError(f'{where}: actor weights do not fit meta.hidden {meta["hidden"]} and '
+                         f'meta.action_size {meta["action_size"]} (first misfit: {wrong[0]})')
+    if not all(torch.isfinite(t).all() for t in state.values()):
+        raise ValueError(f'{where}: actor weights hold NaN or Inf')
+    actor = ActorNetwork(int(meta['observation_size']), int(meta['action_size']), hidden,
+                         meta['activation'])
     try:
         actor.load_state_dict(state)
     except RuntimeError as exc:
         raise ValueError(f'{where}: actor weights do not fit meta.hidden '
                          f'{meta["hidden"]}: {str(exc).splitlines()[0]}') from None
-    if not all(torch.isfinite(t).all() for t in state.values()):
-        raise ValueError(f'{where}: actor weights hold NaN or Inf')
     return Policy(actor.eval(), meta, path)
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _check_meta(where: str, meta: dict[str, Any]) -> None:
+    """The metadata's own sense: types, ranges, this guidance's observation."""
+    if meta['observation_size'] != OBSERVATION_SIZE:
+        raise ValueError(f'{where}: meta.observation_size is {meta["observation_size"]}, '
+                         f'this guidance builds {OBSERVATION_SIZE}')
+    layout = [block.name for block in OBSERVATION_LAYOUT]
+    if 'observation_layout' in meta and list(meta['observation_layout']) != layout:
+        raise ValueError(f'{where}: meta.observation_layout is {meta["observation_layout"]}, '
+                         f'this guidance builds {layout}')
+    if not _is_int(meta['action_size']) or meta['action_size'] < 1:
+        raise ValueError(f'{where}: meta.action_size must be an integer >= 1, got '
+                         f'{meta["action_size"]!r}')
+    hidden = meta['hidden']
+    if not isinstance(hidden, (list, tuple)) or not hidden or not all(
+            _is_int(h) and 1 <= h <= MAX_HIDDEN for h in hidden):
+        raise ValueError(f'{where}: meta.hidden must list layer widths in 1..{MAX_HIDDEN}, '
+                         f'got {hidden!r}')
+    if meta['activation'] not in ACTIVATIONS:
+        raise ValueError(f'{where}: meta.activation {meta["activation"]!r} is not one of '
+                         f'{sorted(ACTIVATIONS)}')
+    rate = meta['max_joint_rate']
+    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not (
+            math.isfinite(rate) and rate > 0.0):
+        raise ValueError(f'{where}: meta.max_joint_rate must be a finite number > 0, got '
+                         f'{rate!r}')
+
+
+def _actor_shapes(observation_size: int, action_size: int,
+                  hidden: list[int]) -> dict[str, tuple[int, ...]]:
+    """The tensor shapes of ``ActorNetwork(observation_size, action_size, hidden)``."""
+    shapes, width = {}, observation_size
+    for i, size in enumerate(hidden):
+        shapes[f'policy_net.{2 * i}.weight'] = (size, width)
+        shapes[f'policy_net.{2 * i}.bias'] = (size,)
+        width = size
+    shapes['action_net.weight'] = (action_size, width)
+    shapes['action_net.bias'] = (action_size,)
+    return shapes
+
+
+def check_fit(policy: Policy, model: ServicerConfig) -> ServicerModel:
+    """The servicer ``model``, once ``policy`` is checked to fit it: one action per arm joint,
+    a joint-rate bound within every arm joint's velocity limit. A ValueError names the field."""
+    servicer = ServicerModel(model)
+    layout = servicer.layout
+    where = f'policy_file {policy.path}'
+    if policy.meta['action_size'] != layout.n_arm:
+        raise ValueError(f'{where}: meta.action_size is {policy.meta["action_size"]}, the arm '
+                         f'has {layout.n_arm} joints')
+    limit = float(np.min(servicer.model.velocityLimit[layout.arm_v]))
+    if policy.max_joint_rate > limit:
+        raise ValueError(f'{where}: meta.max_joint_rate {policy.max_joint_rate} rad/s exceeds '
+                         f"the arm's joint velocity limit {limit} rad/s")
+    return servicer
 
 
 class PolicyGuidance:
@@ -150,11 +253,8 @@ class PolicyGuidance:
 
     def __init__(self, policy: Policy, model: ServicerConfig) -> None:
         self.policy = policy
-        self.servicer = ServicerModel(model)
+        self.servicer = check_fit(policy, model)
         n = self.servicer.layout.n_arm
-        if policy.meta['action_size'] != n:
-            raise ValueError(f'policy_file {policy.path}: meta.action_size is '
-                             f'{policy.meta["action_size"]}, the arm has {n} joints')
         self.last_rates = np.zeros(n)
         # One 33 x 300 x 300 x 300 x 7 forward pass a step: extra threads only contend with
         # the simulation (measured 0.23 ms with one thread, 5.6 ms with two on a loaded machine).

@@ -29,11 +29,12 @@ def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
     """``setup`` with the guidance law named by ``guidance``.
 
     ``classical`` (damped least squares), ``ppo`` (the policy shipped with the package) or the
-    path of a policy file; a policy is loaded once here, so a bad file fails before any episode.
+    path of a policy file; a policy is loaded here once and checked against the setup's arm
+    (its digest, one action per joint, its rate bound), so a bad file fails before any episode.
     """
     if guidance == 'classical':
         return replace(setup, kind='dls', policy_file='')
-    from .policy import SHIPPED_POLICY, load_policy
+    from .policy import SHIPPED_POLICY, check_fit, load_policy
     path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
-    load_policy(path)
+    check_fit(load_policy(path), setup.model)
     return replace(setup, kind='policy', policy_file=str(path))

@@ -49,3 +49,4 @@ config:
     target_radius:
     - 0.5
     - 1.5
+digest: sha256:8c4b80123b81cafdc1fd09eaba529ec50433f9f77765a27326a9dd545fd8260e

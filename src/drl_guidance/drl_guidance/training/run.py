@@ -4,12 +4,18 @@ The folder holds everything a run needs to go on after a kill and everything it 
 
     config.yaml            the TrainConfig (a resume must match it, ``steps`` aside)
     imitation.csv          the warm start's rounds
-    warm_start.zip         the SB3 model after the warm start (a resume skips the warm start)
-    checkpoints/ppo_N.zip  every ``checkpoint_every`` steps (the two newest are kept), and
+    warm_start.pt          the model's state after the warm start (a resume skips the warm start)
+    checkpoints/ppo_N.pt   every ``checkpoint_every`` steps (the two newest are kept), and
     checkpoints/ppo_N.json its steps, episodes and accumulated wall time
     progress.csv           one row per finished PPO episode, appended as they end
     training_curve.png     episode return against episodes
     policy.pt, policy.yaml the actor (weights only) and its provenance, at the end
+
+A resume runs no code from the folder: the model is built anew from ``config.yaml`` (plain
+YAML) and given the state of ``warm_start.pt`` or ``ppo_N.pt``, tensors and numbers only (the
+policy's and its Adam optimiser's ``state_dict``, the step and update counters), read with
+``torch.load(weights_only=True)``. SB3's own ``.zip`` (``model.save``/``PPO.load``) is not used:
+its ``data`` is cloudpickle, and a crafted one runs its code when loaded.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import csv
 import json
 import os
 import platform
+import re
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -43,6 +50,45 @@ from .imitation import ExpertLabels, warm_start
 
 PROGRESS_FIELDS = ('episode', 'timesteps', 'return', 'length', 'final_inside', 'wall_s')
 IMITATION_FIELDS = ('round', 'roll_out', 'samples', 'actor_mse', 'critic_mse', 'mean_return')
+STATE_FORMAT = 'spacegnc-ppo-state/1'
+_CHECKPOINT_META = re.compile(r'ppo_(\d+)\.json')
+
+
+def save_state(model: PPO, path: Path) -> Path:
+    """The model's state as plain tensors and numbers (atomically: write, then rename)."""
+    state = {'format': STATE_FORMAT, 'policy': model.policy.state_dict(),
+             'optimizer': model.policy.optimizer.state_dict(),
+             'num_timesteps': int(model.num_timesteps), 'n_updates': int(model._n_updates)}
+    tmp = path.with_suffix('.tmp')
+    torch.save(state, tmp)
+    tmp.replace(path)
+    return path
+
+
+def load_state(model: PPO, path: Path) -> None:
+    """Give ``model`` (built from the run's config) the state of ``path`` (see
+    :func:`save_state`); a ValueError names the file when it is not such a state or does not
+    fit the model. Nothing in the file is code: it is read with ``weights_only=True``."""
+    where = f'resume: {path}'
+    try:
+        state = torch.load(path, map_location='cpu', weights_only=True)
+    except Exception as exc:    # pickle, zip or unsafe-global errors of a bad or crafted file
+        raise ValueError(f'{where}: not a weights-only model state ({type(exc).__name__}: '
+                         f'{str(exc).splitlines()[0] if str(exc) else ""})') from None
+    if not isinstance(state, dict) or state.get('format') != STATE_FORMAT:
+        raise ValueError(f'{where}: format is not {STATE_FORMAT!r}')
+    for key in ('num_timesteps', 'n_updates'):
+        value = state.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ValueError(f'{where}: {key} must be an integer >= 0, got {value!r}')
+    try:
+        model.policy.load_state_dict(state.get('policy'))
+        model.policy.optimizer.load_state_dict(state.get('optimizer'))
+    except (AttributeError, KeyError, RuntimeError, TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: does not fit the networks of this run's config "
+                         f'({type(exc).__name__}: {str(exc).splitlines()[0]})') from None
+    model.num_timesteps = state['num_timesteps']
+    model._n_updates = state['n_updates']
 
 
 def _append_row(path: Path, fields: tuple[str, ...], row: dict[str, Any]) -> None:
@@ -156,25 +202,31 @@ class TrainingRun:
 
     def _checkpoint_metas(self) -> list[Path]:
         """The checkpoints' ``ppo_N.json``, oldest first."""
-        return sorted(self.checkpoints.glob('ppo_*.json'),
-                      key=lambda p: int(p.stem.split('_')[1]))
+        metas = [p for p in self.checkpoints.glob('ppo_*.json')
+                 if _CHECKPOINT_META.fullmatch(p.name)]
+        return sorted(metas, key=lambda p: int(p.stem.split('_')[1]))
 
     def latest_checkpoint(self) -> tuple[Path, dict[str, Any]] | None:
+        """The newest ``ppo_N.pt`` with its ``ppo_N.json``; an SB3 ``.zip`` is never loaded."""
         for meta in reversed(self._checkpoint_metas()):
-            model = meta.with_suffix('.zip')
+            model = meta.with_suffix('.pt')
             if model.is_file():
-                return model, json.loads(meta.read_text())
+                return model, _read_meta(meta)
+        zips = sorted(self.checkpoints.glob('*.zip')) + sorted(self.out.glob('warm_start.zip'))
+        if zips and not (self.out / 'warm_start.pt').is_file():
+            raise ValueError(f'resume: {zips[0]} is an SB3 zip (pickled code, never loaded); '
+                             f'this run folder has no weights-only state to resume from: '
+                             'start a new run in another --out')
         return None
 
     def checkpoint(self, model: PPO, episodes: int, wall: float) -> None:
         self.checkpoints.mkdir(parents=True, exist_ok=True)
         steps = model.num_timesteps
-        path = self.checkpoints / f'ppo_{steps}.zip'
-        model.save(path)
+        path = save_state(model, self.checkpoints / f'ppo_{steps}.pt')
         meta = {'timesteps': steps, 'episodes': episodes, 'wall_s': round(wall, 1)}
         path.with_suffix('.json').write_text(json.dumps(meta))
         for old in self._checkpoint_metas()[:-2]:
-            old.with_suffix('.zip').unlink(missing_ok=True)
+            old.with_suffix('.pt').unlink(missing_ok=True)
             old.unlink()
         self.plot()
 
@@ -229,7 +281,7 @@ class TrainingRun:
                    self.config.seed, report)
         bar.close()
         wall = time.perf_counter() - start
-        model.save(self.out / 'warm_start.zip')
+        save_state(model, self.out / 'warm_start.pt')
         (self.out / 'warm_start.json').write_text(json.dumps({'wall_s': round(wall, 1)}))
         return wall
 
@@ -256,9 +308,25 @@ class TrainingRun:
                 'observation_layout': [block.name for block in OBSERVATION_LAYOUT],
                 **provenance}
         path = save_policy(self.out / 'policy.pt', actor, meta)
-        (self.out / 'policy.yaml').write_text(yaml.safe_dump(provenance, sort_keys=False))
+        digest = torch.load(path, weights_only=True)['meta']['digest']
+        (self.out / 'policy.yaml').write_text(yaml.safe_dump({**provenance, 'digest': digest},
+                                                             sort_keys=False))
         self.plot()
         return path
+
+
+def _read_meta(path: Path, keys: tuple[str, ...] = ('timesteps', 'episodes', 'wall_s')
+               ) -> dict[str, Any]:
+    """A checkpoint's JSON (plain numbers); a ValueError names the file when it is not."""
+    try:
+        meta = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ValueError(f'resume: {path}: not readable JSON ({exc})') from None
+    for key in keys:
+        value = meta.get(key) if isinstance(meta, dict) else None
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
+            raise ValueError(f'resume: {path}: {key} must be a number >= 0, got {value!r}')
+    return meta
 
 
 def train(config: TrainConfig, out: Path, resume: bool = False) -> Path:
@@ -271,21 +339,22 @@ def train(config: TrainConfig, out: Path, resume: bool = False) -> Path:
     venv = make_venv(config)
     try:
         latest = run.latest_checkpoint() if resume else None
+        model = new_model(config, venv)      # from the plain config, on a resume too
         if latest is not None:
             path, meta = latest
-            model = PPO.load(path, env=venv, device='cpu')
+            load_state(model, path)
             venv.seed(config.seed + meta['timesteps'])     # new draws, not the first ones again
-            run.truncate_progress(meta['timesteps'])
+            run.truncate_progress(model.num_timesteps)
             wall_before = float(meta['wall_s'])
             print(f'resuming from {path} ({meta["timesteps"]} steps, {meta["episodes"]} '
                   'episodes)')
-        elif resume and (out / 'warm_start.zip').is_file():
-            model = PPO.load(out / 'warm_start.zip', env=venv, device='cpu')
-            wall_before = json.loads((out / 'warm_start.json').read_text())['wall_s']
+        elif resume and (out / 'warm_start.pt').is_file():
+            load_state(model, out / 'warm_start.pt')
+            wall_before = float(_read_meta(out / 'warm_start.json', ('wall_s',))['wall_s'])
             run.truncate_progress(0)
             print('resuming after the warm start')
         else:
-            model = new_model(config, venv)
+            run.truncate_progress(0)
             wall_before = run.warm_start(model, venv) if config.imitation.rounds else 0.0
         venv.set_attr('enabled', False)         # no expert labels during PPO
         log = TrainingLog(run, config.steps, wall_before)

@@ -10,7 +10,13 @@ import numpy as np
 import pytest
 import torch
 from drl_guidance.core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE
-from drl_guidance.core.policy import ActorNetwork, load_policy, save_policy
+from drl_guidance.core.policy import (
+    SHIPPED_POLICY,
+    ActorNetwork,
+    load_policy,
+    policy_digest,
+    save_policy,
+)
 from drl_guidance.core.selection import build_guidance, select_guidance
 from drl_guidance.env import MotionSyncEnv
 from episode_loop.core.episode_setup import GuidanceSetup
@@ -47,6 +53,13 @@ def _write(path, data):
     return path
 
 
+def _sealed(meta, actor):
+    """A policy file's data with the digest of ``meta`` and ``actor`` (what save_policy writes,
+    without its checks)."""
+    return {'format': 'spacegnc-policy/1', 'meta': {**meta, 'digest': policy_digest(meta, actor)},
+            'actor': actor}
+
+
 class _Code:
     """Not plain data: a weights-only load must refuse to run it."""
 
@@ -59,29 +72,77 @@ class _Code:
      'not a weights-only torch file'),
     (lambda p: _write(p / 'fmt.pt', {'format': 'other', 'meta': META, 'actor': {}}),
      "format is not 'spacegnc-policy/1'"),
-    (lambda p: _write(p / 'nometa.pt', {'format': 'spacegnc-policy/1',
-                                        'meta': {k: v for k, v in META.items()
-                                                 if k != 'hidden'},
-                                        'actor': _actor().state_dict()}),
+    (lambda p: _write(p / 'nometa.pt', _sealed({k: v for k, v in META.items()
+                                                if k != 'hidden'}, _actor().state_dict())),
      'meta.hidden is missing'),
-    (lambda p: _write(p / 'obs.pt', {'format': 'spacegnc-policy/1',
-                                     'meta': {**META, 'observation_size': 26},
-                                     'actor': _actor().state_dict()}),
+    (lambda p: _write(p / 'obs.pt', _sealed({**META, 'observation_size': 26},
+                                            _actor().state_dict())),
      'meta.observation_size is 26'),
-    (lambda p: _write(p / 'shape.pt', {'format': 'spacegnc-policy/1',
-                                       'meta': {**META, 'hidden': [32, 16]},
-                                       'actor': _actor().state_dict()}),
+    (lambda p: _write(p / 'shape.pt', _sealed({**META, 'hidden': [32, 16]},
+                                              _actor().state_dict())),
      'actor weights do not fit meta.hidden'),
-    (lambda p: _write(p / 'nan.pt', {'format': 'spacegnc-policy/1', 'meta': META,
-                                     'actor': {k: v * float('nan')
-                                               for k, v in _actor().state_dict().items()}}),
+    (lambda p: _write(p / 'nan.pt', _sealed(META, {k: v * float('nan')
+                                                   for k, v in _actor().state_dict().items()})),
      'NaN or Inf'),
+    # Hostile metadata: each refused at load, before any network is built from it.
+    (lambda p: _write(p / 'legacy.pt', {'format': 'spacegnc-policy/1', 'meta': META,
+                                        'actor': _actor().state_dict()}),
+     'meta.digest is missing'),
+    (lambda p: _write(p / 'inf.pt', _sealed({**META, 'max_joint_rate': float('inf')},
+                                            _actor().state_dict())),
+     'meta.max_joint_rate must be a finite number > 0'),
+    (lambda p: _write(p / 'wide.pt', _sealed({**META, 'hidden': [10**9]},
+                                             _actor().state_dict())),
+     'meta.hidden must list layer widths'),
+    (lambda p: _write(p / 'layout.pt', _sealed({**META, 'observation_layout': ['a', 'b']},
+                                               _actor().state_dict())),
+     'meta.observation_layout is'),
+    (lambda p: _write(p / 'edited.pt', {**_sealed(META, _actor().state_dict()),
+                                        'meta': {**_sealed(META, _actor().state_dict())['meta'],
+                                                 'max_joint_rate': 0.05}}),
+     'meta.digest does not match'),
 ])
 def test_a_bad_policy_file_is_one_error_naming_what_is_wrong(tmp_path, make, message):
     path = make(tmp_path)
     with pytest.raises(ValueError, match='policy_file') as error:
         load_policy(path)
     assert message in str(error.value)
+
+
+def test_a_file_with_bytes_flipped_in_its_weights_is_refused_by_its_digest(policy_file):
+    """2 000 bytes with a bit flipped, inside the first layer's weights: the zip still opens and
+    torch loads finite, different weights; the digest does not match."""
+    data = bytearray(policy_file.read_bytes())
+    weights = _actor().state_dict()['policy_net.0.weight'].numpy().tobytes()
+    start = data.find(weights[:64])
+    assert start > 0 and len(weights) > 2000
+    for i in range(start + 100, start + 2100):
+        data[i] ^= 0x01
+    policy_file.write_bytes(bytes(data))
+    flipped = torch.load(policy_file, weights_only=True)['actor']['policy_net.0.weight']
+    assert torch.isfinite(flipped).all()
+    assert not torch.equal(flipped, _actor().policy_net[0].weight)
+    with pytest.raises(ValueError, match='meta.digest does not match'):
+        load_policy(policy_file)
+
+
+def test_the_shipped_policy_carries_its_digest():
+    policy = load_policy(SHIPPED_POLICY)
+    assert policy.meta['digest'].startswith('sha256:')
+    assert policy.meta['digest'] == policy_digest(policy.meta, policy.actor.state_dict())
+
+
+@pytest.mark.parametrize(('meta', 'actions', 'message'), [
+    ({'action_size': 3}, 3, 'meta.action_size is 3, the arm has 7 joints'),
+    ({'max_joint_rate': 0.5}, 7, "exceeds the arm's joint velocity limit 0.2 rad/s"),
+])
+def test_a_policy_that_does_not_fit_the_arm_is_refused_when_selected(tmp_path, meta, actions,
+                                                                      message):
+    torch.manual_seed(0)
+    actor = ActorNetwork(OBSERVATION_SIZE, actions, [16, 16]).state_dict()
+    path = save_policy(tmp_path / 'misfit.pt', actor, {**META, **meta})
+    with pytest.raises(ValueError, match=message):
+        select_guidance(GuidanceSetup(), str(path))
 
 
 def test_pickled_code_never_runs(tmp_path):

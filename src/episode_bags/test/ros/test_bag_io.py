@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import yaml
 from episode_bags import BagError, BagWriter, info, msgdefs, read_messages, repair
-from episode_bags.commands import bag_info
+from episode_bags.commands import bag_info, bag_repair
 from episode_bags.msgdefs import (
     DefinitionNotFoundError,
     interface_file,
@@ -224,6 +224,62 @@ def test_repair_gives_a_complete_bag_that_rosbags_reads(tmp_path):
                      for c, _, raw in reader.messages() if c.msgtype == JOINTS]
     assert positions == [[i, -i] for i in range(len(positions))]
     assert repair(bag) == info(bag)            # complete: left alone
+
+
+def _damage_middle_chunk(bag: Path) -> int:
+    """Flip 30 bytes of a closed bag's middle chunk (its footer and summary stay intact);
+    returns the number of chunks."""
+    file = bag / 'b_0.mcap'
+    with file.open('rb') as stream:
+        summary = make_reader(stream).get_summary()
+    chunks = sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset)
+    middle = chunks[len(chunks) // 2]
+    data = bytearray(file.read_bytes())
+    for i in range(middle.chunk_start_offset + 60, middle.chunk_start_offset + 90):
+        data[i] ^= 0xFF
+    file.write_bytes(bytes(data))
+    return len(chunks)
+
+
+def test_a_closed_bag_with_a_damaged_chunk_in_the_middle_is_not_complete(tmp_path, capsys):
+    """The footer and summary are intact, so the summary alone says 'complete': info checks
+    every chunk, names the damaged one, counts the intact ones; the reader and repair skip it."""
+    bag = tmp_path / 'b'
+    write_bag(bag, 200, chunk_size=2048)
+    chunks = _damage_middle_chunk(bag)
+    assert chunks >= 5
+    summary = info(bag)
+    assert not summary.complete
+    assert 'is damaged' in summary.problem
+    assert f'{chunks - 1} of {chunks} chunks intact' in summary.problem
+    assert 200 < summary.message_count < 400
+    assert bag_info(argparse.Namespace(bag=str(bag))) == 0
+    assert 'State:       INCOMPLETE' in capsys.readouterr().out
+    clocks = [m.data for m in read_messages(bag, ['/clock'])]
+    assert len(clocks) == summary.topic('/clock').count
+    assert clocks == [c for c in map(clock_cdr, range(200)) if c in set(clocks)]  # in order
+    assert clocks[0] == clock_cdr(0) and clocks[-1] == clock_cdr(199)        # both sides kept
+    assert bag_repair(argparse.Namespace(bag=str(bag))) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f'repaired {bag}: {summary.message_count} messages')
+    assert 'State:       complete' in out
+    repaired = info(bag)
+    assert repaired.complete and repaired.message_count == summary.message_count
+    assert (bag / 'b_0.mcap.orig').is_file()
+    with AnyReader([bag]) as reader:
+        assert sum(c.msgcount for c in reader.connections) == summary.message_count
+    assert bag_repair(argparse.Namespace(bag=str(bag))) == 0
+    assert capsys.readouterr().out.strip() == f'{bag}: complete, nothing to repair'
+
+
+def test_bag_repair_of_a_killed_recording_and_its_refusals(tmp_path, capsys):
+    bag = tmp_path / 'b'
+    write_bag(bag, 150, close=False, chunk_size=2048).abort()
+    recovered = info(bag).message_count
+    assert bag_repair(argparse.Namespace(bag=str(bag))) == 0
+    assert info(bag).complete and info(bag).message_count == recovered
+    with pytest.raises(BagError, match='no such bag'):
+        bag_repair(argparse.Namespace(bag=str(tmp_path / 'absent')))
 
 
 def test_bad_bags_raise_one_clear_error_naming_the_path(tmp_path):

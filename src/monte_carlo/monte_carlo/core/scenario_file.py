@@ -40,6 +40,19 @@ from spacegnc_util.core.validation import require
 FILE_KEYS = ('system', 'description', 'guidance', 'seed', 'runs', 'fixed', 'randomisation',
              'distributions')
 
+#: The most runs one campaign may ask for: a row each in results.csv (1e6 rows is ~0.5 GB; the
+#: runs themselves are drawn one by one as workers take them, never all at once).
+MAX_RUNS = 1_000_000
+
+
+def check_count(name: str, value: Any, low: int, high: int | None = None) -> int:
+    """``value`` if it is an integer in ``low..high``; else a ValueError naming ``name``."""
+    ok = isinstance(value, int) and not isinstance(value, bool) and value >= low and (
+        high is None or value <= high)
+    require(ok, name, f'expected an integer >= {low}' + ('' if high is None else
+                                                         f' and <= {high}') + f', got {value!r}')
+    return value
+
 
 @dataclass(frozen=True)
 class Uniform:
@@ -160,8 +173,8 @@ class RunSpec:
     :param backend: ``inproc`` or ``ros``.
     :param run_dir: folder for this run's logs and bag ('' = the system needs none).
     :param record: record this run (ros backend) to ``run_dir/bag``.
-    :param domain_id: ``ROS_DOMAIN_ID`` of the run's graph (ros backend), distinct among the
-        runs that may run at once.
+    :param domain_id: ``ROS_DOMAIN_ID`` of the run's graph (ros backend); ``None``: a free
+        one, picked (and claimed against the campaign's other runs) when the graph starts.
     """
 
     index: int
@@ -171,7 +184,7 @@ class RunSpec:
     backend: str = 'inproc'
     run_dir: str = ''
     record: bool = False
-    domain_id: int = 0
+    domain_id: int | None = None
 
     def rng(self, stream: int) -> np.random.Generator:
         """Independent generator ``stream`` of this run: 0 draws ``distributions``, systems
@@ -226,10 +239,8 @@ def parse_campaign(data: Any, name: str = '') -> CampaignSpec:
     for key, kind in (('system', str), ('description', str), ('guidance', str)):
         require(isinstance(data.get(key, ''), kind), key,
                 f'expected a string, got {data.get(key)!r}')
-    for key in ('seed', 'runs'):
-        value = data.get(key, 0)
-        require(isinstance(value, int) and not isinstance(value, bool) and value >= 0, key,
-                f'expected an integer >= 0, got {value!r}')
+    check_count('seed', data.get('seed', 0), 0)
+    check_count('runs', data.get('runs', 0), 0, MAX_RUNS)
     for key in ('fixed', 'distributions'):
         require(isinstance(data.get(key) or {}, dict), key,
                 f'expected a mapping, got {data.get(key)!r}')
