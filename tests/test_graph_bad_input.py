@@ -17,6 +17,11 @@ the node looks at, so:
   are stamped with the tick of the newest ``/clock`` and sent again at later ticks until they
   arrive in time (a late one is a ``stamp`` rejection, which is also counted).
 
+The commands (``guidance/setpoint``, ``control/joint_effort``, ``control/base_wrench``) are
+taken from the contract's publisher only (``spacegnc_util.ros.trusted``): the injector's are
+counted as ``untrusted`` before they are parsed (their nan/size/names/stamp checks are the node
+tests'; ``tests/test_graph_hostile.py`` sends well-formed hostile commands).
+
 Then: the error series and verdict equal the in-process episode's to 1e-9 (no bad value was
 integrated, every node kept running), and each node's log has one ``rejecting`` line per kind.
 """
@@ -145,6 +150,8 @@ SUBSCRIBERS: tuple[tuple[Topic, Build, tuple[str, ...], tuple[str, ...]], ...] =
     (T.BASE_WRENCH, wrench, ('nan', 'stamp'), ('plant_sim',)),
 )
 AT_TICK = {T.JOINT_EFFORT.name, T.BASE_WRENCH.name}   # plant_sim: current tick only
+#: Topics whose subscribers take the contract's publisher only: the injector is untrusted.
+TRUSTED_ONLY = {T.SETPOINT.name, T.JOINT_EFFORT.name, T.BASE_WRENCH.name}
 SENDS = 2                                                   # each kind twice: logged once
 
 
@@ -157,7 +164,16 @@ class Case:
 
     @property
     def at_tick(self) -> bool:
-        return self.topic in AT_TICK and self.kind != 'stamp'
+        return self.topic in AT_TICK and self.kind != 'stamp' and not self.untrusted
+
+    @property
+    def untrusted(self) -> bool:
+        return self.topic in TRUSTED_ONLY
+
+    @property
+    def counted(self) -> str:
+        """The kind the nodes count it as."""
+        return 'untrusted' if self.untrusted else self.kind
 
 
 CASES = tuple(Case(topic.name, build, kind, nodes) for topic, build, kinds, nodes in SUBSCRIBERS
@@ -220,17 +236,17 @@ class Injector:
 
     def inject(self, case: Case, deadline: float, ended: Callable[[], str]) -> None:
         """Send ``case`` (twice, or at ticks until twice in time) and wait for the counts."""
-        wanted = {node: self.count(node, case.kind) + SENDS for node in case.nodes}
+        wanted = {node: self.count(node, case.counted) + SENDS for node in case.nodes}
         self.case, self.sent = case, 0
         if not case.at_tick:
             ns = 0 if case.kind == 'stamp' else FUTURE_NS
             for _ in range(SENDS):
                 self._publish(case, ns)
         try:
-            self.spin_until(lambda: all(self.count(node, case.kind) >= count
+            self.spin_until(lambda: all(self.count(node, case.counted) >= count
                                         for node, count in wanted.items()),
-                            deadline, f'{case.nodes} to reject {case.kind} on {case.topic}',
-                            ended)
+                            deadline, f'{case.nodes} to reject {case.kind} on {case.topic} '
+                            f'({case.counted})', ended)
         finally:
             self.case = None
 
@@ -309,7 +325,7 @@ def test_bad_input_is_rejected_counted_logged_once_and_changes_nothing(scenario,
     kinds = defaultdict(set)
     for case in CASES:
         for node in case.nodes:
-            kinds[node].add(case.kind)
+            kinds[node].add(case.counted)
             if node == 'nav_noise':
                 assert counts[node][f'rejected.{case.topic}.{case.kind}'] >= SENDS, case
     for node, node_kinds in kinds.items():

@@ -6,6 +6,13 @@ Realtime: the newest complete navigation state is served at once with the newest
 has started; late or missing inputs are skipped, never waited for. A segment that arrives after
 its start is late but still the newest: it serves from the next tick on (guidance's first one,
 stamped 0, always comes after tick 0 has been answered).
+
+Hostile input (``RELIABILITY.md``): set-points are taken from ``guidance`` only
+(:mod:`spacegnc_util.ros.trusted`; the rest is counted as ``rejected.untrusted``). A stamp off
+the grid (a state between ticks, a set-point between set-point ticks) or more than ``horizon``
+sim seconds past the tick served next is rejected (``stamp``): in lockstep nothing of the graph
+is ahead of that tick, so what a node keeps is bounded (``horizon`` / period stamps per input),
+and a flood of future set-points never pushes out the tick the controller waits for.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_join import StampJoin
+from spacegnc_util.ros.trusted import TrustedInputs
 from trajectory_msgs.msg import JointTrajectory
 
 from .core.ctc import ComputedTorqueController, ControllerSetup
@@ -39,6 +47,9 @@ PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (controller section)'),
     Param('mode', 'lockstep', 'lockstep: wait for every input of a tick; realtime: serve the '
           'newest state with the newest set-point', choices=('lockstep', 'realtime')),
+    Param('horizon', 1.0, 'set-points (and, in lockstep, states) stamped more than this many '
+          'sim seconds after the tick served next are rejected: nothing of the graph is that '
+          'far ahead', 0.0, 100.0),
 )
 STATES = ('joints', 'odom')       # the navigation states of a tick
 
@@ -59,6 +70,7 @@ class CtcControllerNode(GraphNode):
         self._tick_ns = round(1e9 / setup.rate_hz)
         self._setpoint_ns = round(setup.setpoint_period * 1e9)
         self._realtime = params['mode'] == 'realtime'
+        self._horizon_ns = round(params['horizon'] * 1e9)
         self._next_ns = 0                         # the tick whose efforts come next
         self._join = StampJoin((*STATES, 'segment'))   # realtime: the states only
         self._segments: dict[int, JointSegment] = {}   # realtime: segments not started yet
@@ -67,49 +79,62 @@ class CtcControllerNode(GraphNode):
         self._wrench = T.publisher(self, T.BASE_WRENCH)
         T.subscription(self, T.NAV_JOINT_STATES, self._on_joints)
         T.subscription(self, T.NAV_BASE_ODOM, self._on_odom)
-        T.subscription(self, T.SETPOINT, self._on_setpoint)
+        TrustedInputs(self, self._rejections).subscription(T.SETPOINT, self._on_setpoint)
 
-    def _fresh(self, ns: int, topic: str) -> int:
-        if ns < self._next_ns:
+    def _admit(self, ns: int, topic: str, grid_ns: int, late: bool = False,
+               ahead: bool = True) -> int:
+        """``ns`` if a stamp of this input can be served: on its grid (``grid_ns``), not older
+        than the tick served next (unless ``late`` is allowed), and (``ahead``) not past the
+        horizon."""
+        if ns % grid_ns:
+            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not on the '
+                                  f'{grid_ns / 1e6:g} ms grid')
+        if not late and ns < self._next_ns:
             raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is older than tick '
                                   f'{self._next_ns} ns')
+        if ahead and ns > self._next_ns + self._horizon_ns:
+            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
+                                  f'{self._horizon_ns / 1e9:g} s after tick {self._next_ns} ns')
         return ns
 
     def _on_joints(self, msg: JointState) -> None:
         topic = T.NAV_JOINT_STATES.name
         try:
-            ns = self._fresh(ns_from_stamp(msg.header.stamp), topic)
             joints = joint_state_arrays(msg, self._names, topic)
+            ns = self._admit_state(ns_from_stamp(msg.header.stamp), topic)
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
         self._keep('joints', ns, joints)
 
+    def _admit_state(self, ns: int, topic: str) -> int:
+        # Realtime: no horizon, a controller that fell behind must still catch up.
+        return self._admit(ns, topic, self._tick_ns, ahead=not self._realtime)
+
     def _on_odom(self, msg: Odometry) -> None:
         topic = T.NAV_BASE_ODOM.name
         try:
-            ns = self._fresh(ns_from_stamp(msg.header.stamp), topic)
             odom = odometry_arrays(msg, topic)
+            ns = self._admit_state(ns_from_stamp(msg.header.stamp), topic)
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
         self._keep('odom', ns, odom)
 
-    def _newest_segment(self, t0_ns: int) -> None:
-        """Realtime: a segment is taken while no newer one is in use or waiting."""
-        latest = max(self._segments, default=self._segment_ns)
-        if t0_ns <= latest:
+    def _newer_segment(self, t0_ns: int) -> None:
+        """Realtime: a segment is taken if newer than the one in use (one waiting with the
+        same start is replaced)."""
+        if t0_ns <= self._segment_ns:
             raise MessageRejected('stamp', f'{T.SETPOINT.name}: stamp {t0_ns} ns is not newer '
-                                  f'than the segment of {latest} ns')
+                                  f'than the segment in use, of {self._segment_ns} ns')
 
     def _on_setpoint(self, msg: JointTrajectory) -> None:
         topic = T.SETPOINT.name
         try:
             t0_ns, q, qd, qdd = segment_arrays(msg, self._names, topic)
             if self._realtime:
-                self._newest_segment(t0_ns)
-            else:
-                self._fresh(t0_ns, topic)
+                self._newer_segment(t0_ns)
+            self._admit(t0_ns, topic, self._setpoint_ns, late=self._realtime)
             segment = JointSegment(seconds_from_ns(t0_ns), q, qd, qdd)
         except MessageRejected as error:
             self._rejections.reject(topic, error)
@@ -120,7 +145,9 @@ class CtcControllerNode(GraphNode):
             self._keep('segment', t0_ns, segment)
 
     def _keep(self, name: str, ns: int, value: object) -> None:
-        self._join.put(name, ns, value)
+        if self._join.put(name, ns, value):      # past the join's limit (realtime states)
+            self._rejections.reject(name, MessageRejected(
+                'full', f'{name}: {len(self._join)} stamps wait already; the farthest went'))
         if self._realtime:
             self._serve_newest(ns)
         else:

@@ -86,7 +86,10 @@ class GuidanceNode(GraphNode):
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
-        inputs = self._join.add(key, ns, value)
+        if self._join.put(key, ns, value):   # a flood of future stamps: the farthest went
+            self._rejections.reject(topic, MessageRejected(
+                'full', f'{topic}: {len(self._join)} guidance ticks wait already'))
+        inputs = self._join.take(ns)
         if inputs is not None:
             self._join.drop_before(ns)
             self._serve(ns, *inputs)

@@ -98,10 +98,15 @@ class EpisodeMonitorNode(GraphNode):
     def _keep(self, key: str, topic: str, parse, msg: object, ns: int) -> None:
         try:
             value = parse(msg, topic)
+            if ns > self._end_ns:
+                raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is past the end of '
+                                      f'the episode, {self._end_ns} ns')
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
-        self._join.put(key, ns, value)
+        if self._join.put(key, ns, value):   # a flood of future stamps: the farthest went
+            self._rejections.reject(topic, MessageRejected(
+                'full', f'{topic}: {len(self._join)} ticks wait already'))
         self._run()
 
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:

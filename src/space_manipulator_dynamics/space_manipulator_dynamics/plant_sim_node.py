@@ -9,11 +9,21 @@ Either way, a controller that stops answering (no efforts for ``effort_timeout``
 lockstep, past the deadline in realtime) sends the plant to a safe hold: arm brakes on, base
 wrench zero, said on ``episode/status``. Efforts with a wrong stamp, NaN, wrong sizes or unknown
 joints are rejected and counted; the plant never integrates them.
+
+Hostile input (``RELIABILITY.md``): efforts are taken from ``ctc_controller`` only and status
+from ``episode_monitor`` only (:mod:`spacegnc_util.ros.trusted`; the rest is counted as
+``rejected.untrusted``). Efforts past the actuator limits are clipped to them, as real
+actuators do, and counted (``saturated.joint_torque``, ``.base_force``, ``.base_torque``): the
+joints' from the URDF (the controller clips to them too), the base's from the episode file's
+controller section (``max_base_force``, ``max_base_torque``; none without one). A step the core
+refuses (its ``ValueError``: the state is kept) is counted (``rejected.diverged``) and the tick
+runs with the actuators off; the node never dies of its input.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
@@ -22,6 +32,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from spacegnc_util.core.dataclass_io import read_yaml
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
@@ -39,6 +50,7 @@ from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.recorder_gate import recorder_listens
 from spacegnc_util.ros.rejections import Rejections
+from spacegnc_util.ros.trusted import TrustedInputs
 
 from .core.plant import PlantSetup
 from .core.visuals import ServicerVisuals
@@ -73,6 +85,30 @@ PARAMS = (
 )
 
 
+def base_limits(episode_file: str) -> np.ndarray | None:
+    """(6,) per-axis limits of the base actuators, ``[force] * 3 + [torque] * 3`` (N, N m): the
+    episode file's ``controller.config.max_base_force`` and ``max_base_torque`` (the thrusters
+    the controller saturates at); ``None`` when the file has no controller section."""
+    data = read_yaml(episode_file, 'episode_file')
+    section = data.get('controller') if isinstance(data, dict) else None
+    if section is None:
+        return None
+    config = section.get('config', {}) if isinstance(section, dict) else None
+    limits = []
+    for key in ('max_base_force', 'max_base_torque'):
+        value = config.get(key) if isinstance(config, dict) else None
+        if isinstance(value, bool) or not isinstance(value, int | float) \
+                or not math.isfinite(value) or value <= 0:
+            raise ValueError(f'episode_file: {Path(episode_file).name}:controller.config.{key}:'
+                             f' expected a positive number, got {value!r}')
+        limits += [float(value)] * 3
+    return np.array(limits)
+
+
+def _is_monitors(msg: DiagnosticArray) -> bool:
+    return any(status.name == 'episode_monitor' for status in msg.status)
+
+
 class PlantSimNode(GraphNode):
     """True servicer dynamics; publishes the clock and the true states."""
 
@@ -95,12 +131,16 @@ class PlantSimNode(GraphNode):
         self._wrench: np.ndarray | None = None
         self._joint_tick = self._wrench_tick = -1
         self._hold = False
+        self._halted = False
         self._started = False
         self._published_at: dict[int, float] = {}
         self._tick_time = 0.0                       # wall time the current tick went out
         self._latencies: list[float] = []
         self._missed: list[int] = []               # realtime: ticks whose effort was late
         self._rejections = Rejections(self)
+        self._joint_limits = self._plant.servicer.effort_limits
+        self._base_limits = base_limits(params['episode_file'])
+        trusted = TrustedInputs(self, self._rejections)
         self._clock_out = T.publisher(self, T.CLOCK)
         self._joint_states = T.publisher(self, T.JOINT_STATES)
         self._base_odom = T.publisher(self, T.BASE_ODOM)
@@ -110,12 +150,13 @@ class PlantSimNode(GraphNode):
         if self._marker_ticks:
             self._visuals = ServicerVisuals(servicer)
             self._markers = T.publisher(self, T.SERVICER_MARKERS)
-        T.subscription(self, T.JOINT_EFFORT, self._on_joint_effort)
-        T.subscription(self, T.BASE_WRENCH, self._on_base_wrench)
+        trusted.subscription(T.JOINT_EFFORT, self._on_joint_effort)
+        trusted.subscription(T.BASE_WRENCH, self._on_base_wrench)
         self._verdict_seen = False
         self._max_lead_ns = round(params['max_lead'] * 1e9)
         self._monitor_ns = 0
-        T.subscription(self, T.STATUS, self._on_status)
+        trusted.subscription(T.STATUS, self._on_status, publisher='episode_monitor',
+                             claims=_is_monitors)
         self._start_delay = params['start_delay']
         self._min_subscribers = params['min_subscribers']
         self._recorder = params['recorder']
@@ -130,7 +171,7 @@ class PlantSimNode(GraphNode):
     # --- start ---------------------------------------------------------------------------
     def _on_start_timer(self) -> None:
         """Tick 0 goes out once the controller talks and the state's listeners are there."""
-        if (self.count_publishers(T.JOINT_EFFORT.name) == 0
+        if (not self._controller_publishes()
                 or self.count_subscribers(T.JOINT_STATES.name) < self._min_subscribers
                 or not recorder_listens(self, self._recorder)):
             return
@@ -145,17 +186,32 @@ class PlantSimNode(GraphNode):
         period = self._dt_ns / 1e9 if self._realtime else 0.1
         self._tick_timer = self.create_timer(period, self._on_tick_timer)
 
+    def _controller_publishes(self) -> bool:
+        """The controller's effort publisher is on the graph (not just anyone's)."""
+        return any(endpoint.node_name == T.JOINT_EFFORT.publisher
+                   for endpoint in self.get_publishers_info_by_topic(T.JOINT_EFFORT.name))
+
     def _on_status(self, msg: DiagnosticArray) -> None:
         """The monitor's progress paces lockstep; its verdict ends the episode (the plant stops
-        stepping and the graph falls quiet)."""
+        stepping and the graph falls quiet). Only the monitor's status gets here."""
         for status in msg.status:
             if status.name != 'episode_monitor':
                 continue
-            if status.message.startswith('verdict'):
+            if status.message.startswith('verdict') and not self._verdict_seen:
                 self._verdict_seen = True
+                self.get_logger().info(f'episode over at t = {self._now_ns / 1e9:.2f} s '
+                                       f'({status.message}): stepping stops')
             judged = next((v.value for v in status.values if v.key == 't'), None)
             if judged is not None:
-                self._monitor_ns = max(self._monitor_ns, round(float(judged) * 1e9))
+                try:
+                    seconds = float(judged)
+                    if not math.isfinite(seconds):
+                        raise ValueError
+                except ValueError:
+                    self._rejections.reject(T.STATUS.name, MessageRejected(
+                        'nan', f'{T.STATUS.name}: t of the monitor is {judged!r}'))
+                    continue
+                self._monitor_ns = max(self._monitor_ns, round(seconds * 1e9))
                 if not self._realtime:
                     self._step_if_complete()
 
@@ -163,10 +219,12 @@ class PlantSimNode(GraphNode):
     def _on_joint_effort(self, msg: JointState) -> None:
         try:
             tick = self._effort_tick(msg.header.stamp, self._joint_tick, T.JOINT_EFFORT.name)
-            self._joint = joint_effort_arrays(msg, self._names)
+            joint = joint_effort_arrays(msg, self._names)
         except MessageRejected as error:
             self._rejections.reject(T.JOINT_EFFORT.name, error)
             return
+        self._joint = self._saturate(T.JOINT_EFFORT.name, 'joint_torque', joint,
+                                     self._joint_limits)
         self._joint_tick = tick
         self._watchdog.fed(tick)
         sent = self._published_at.pop(tick, None)
@@ -178,13 +236,28 @@ class PlantSimNode(GraphNode):
     def _on_base_wrench(self, msg: WrenchStamped) -> None:
         try:
             tick = self._effort_tick(msg.header.stamp, self._wrench_tick, T.BASE_WRENCH.name)
-            self._wrench = wrench_array(msg)
+            wrench = wrench_array(msg)
         except MessageRejected as error:
             self._rejections.reject(T.BASE_WRENCH.name, error)
             return
+        if self._base_limits is not None:
+            wrench[:3] = self._saturate(T.BASE_WRENCH.name, 'base_force', wrench[:3],
+                                        self._base_limits[:3])
+            wrench[3:] = self._saturate(T.BASE_WRENCH.name, 'base_torque', wrench[3:],
+                                        self._base_limits[3:])
+        self._wrench = wrench
         self._wrench_tick = tick
         if not self._realtime:
             self._step_if_complete()
+
+    def _saturate(self, topic: str, kind: str, values: np.ndarray,
+                  limits: np.ndarray) -> np.ndarray:
+        """``values`` clipped to ``+-limits``; counted when that changed any (within the limits
+        they are returned as they are: a controller that clips to them is never touched)."""
+        if np.all(np.abs(values) <= limits):
+            return values
+        self._rejections.saturate(topic, kind, f'{values.tolist()} beyond +-{limits.tolist()}')
+        return np.clip(values, -limits, limits)
 
     def _effort_tick(self, stamp: object, last: int, topic: str) -> int:
         """The tick an effort is for: the current one in lockstep; in realtime any tick not
@@ -242,15 +315,34 @@ class PlantSimNode(GraphNode):
 
     @property
     def _finished(self) -> bool:
-        return self._verdict_seen or (self._last_tick is not None
-                                      and self._tick >= self._last_tick)
+        return self._verdict_seen or self._halted or (self._last_tick is not None
+                                                      and self._tick >= self._last_tick)
 
     def _step(self, joint: np.ndarray, wrench: np.ndarray) -> None:
         if self._finished:
             return
-        self._plant.step(joint, wrench)
+        try:
+            self._plant.step(joint, wrench)
+        except ValueError as error:           # the core kept its state
+            self._rejections.reject(T.JOINT_EFFORT.name, MessageRejected(
+                'diverged', f'{error} (efforts {joint.tolist()}, {wrench.tolist()}): the '
+                'tick runs with the actuators off'))
+            try:
+                self._plant.step(np.zeros(len(self._names)), np.zeros(6))
+            except ValueError as again:
+                self._halt(f'the state cannot be integrated even without effort: {again}')
+                return
         self._tick += 1
         self._publish_state()
+
+    def _halt(self, reason: str) -> None:
+        """Stop stepping for good (the state is kept), and say so; the node stays up."""
+        self._hold = self._halted = True
+        if self._tick_timer is not None:
+            self._tick_timer.cancel()
+        message = f'plant halted at t = {self._now_ns / 1e9:.2f} s: {reason}'
+        self.get_logger().error(message)
+        self._rejections.publish(DiagnosticStatus.ERROR, message)
 
     def _publish_state(self) -> None:
         ns = self._now_ns

@@ -1,4 +1,6 @@
-"""plant_sim in process: lockstep stepping, and bad efforts rejected, counted, never integrated."""
+"""plant_sim in process: lockstep stepping, bad efforts rejected, counted, never integrated;
+efforts past the actuator limits saturated; only the controller's efforts and the monitor's
+status taken."""
 
 import os
 from functools import partial
@@ -7,6 +9,7 @@ import numpy as np
 import pytest
 import rclpy
 import yaml
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
@@ -23,6 +26,8 @@ from spacegnc_util.ros.spinning import spin_until
 
 NAMES = tuple(f'joint{i}' for i in range(1, 8))
 DT_NS = 10_000_000
+#: The base actuators' limits (the controller section's, as the episode file has them).
+BASE_FORCE, BASE_TORQUE = 100.0, 50.0
 
 
 @pytest.fixture
@@ -35,8 +40,10 @@ def graph(tmp_path, params):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     rclpy.init(domain_id=110 + os.getpid() % 50)
     episode = tmp_path / 'episode.yaml'
-    episode.write_text(yaml.safe_dump({'plant': to_dict(PlantSetup(PlantConfig()))}))
-    node = rclpy.create_node('fake_controller')
+    episode.write_text(yaml.safe_dump({
+        'plant': to_dict(PlantSetup(PlantConfig())),
+        'controller': {'config': {'max_base_force': BASE_FORCE, 'max_base_torque': BASE_TORQUE}}}))
+    node = rclpy.create_node('ctc_controller')             # the publisher the plant trusts
     received = {'states': [], 'status': []}
     T.subscription(node, T.JOINT_STATES, received['states'].append)
     T.subscription(node, T.STATUS, received['status'].append)
@@ -56,10 +63,14 @@ def graph(tmp_path, params):
     rclpy.try_shutdown()
 
 
-def rejected(received, kind):
+def counted(received, key):
     counts = [int(v.value) for m in received['status'] for s in m.status for v in s.values
-              if s.name == 'plant_sim' and v.key == f'rejected.{kind}']
+              if s.name == 'plant_sim' and v.key == key]
     return max(counts, default=0)
+
+
+def rejected(received, kind):
+    return counted(received, f'rejected.{kind}')
 
 
 def test_plant_steps_once_per_complete_tick_and_rejects_bad_efforts(graph):
@@ -135,3 +146,106 @@ def test_realtime_plant_detects_a_silent_controller_within_three_ticks(graph):
     assert 0.0 < held_at - last * DT_NS / 1e9 <= 0.04 + 1e-9
     assert spin_until(lambda: len(received['states']) > 30)
     np.testing.assert_array_equal(joint_state_arrays(received['states'][-1], NAMES)[1], 0.0)
+
+
+def test_efforts_past_the_actuator_limits_are_saturated_and_the_plant_lives(graph):
+    """Issue defect 1: one effort and one wrench of 1e30 for the current tick made the step
+    diverge (ValueError, plant_sim lost). They are clipped to the actuator limits."""
+    plant, effort, wrench, received, spin_until = graph
+    assert spin_until(lambda: len(received['states']) == 1)
+    effort.publish(joint_state_msg(0, NAMES, [], [], np.full(7, 1e30)))
+    wrench.publish(wrench_msg(0, 'base', [1e30, -1e30, 1e30, 1e30, 1e30, -1e30]))
+    assert spin_until(lambda: len(received['states']) == 2)
+    for kind in ('joint_torque', 'base_force', 'base_torque'):
+        assert spin_until(lambda kind=kind: counted(received, f'saturated.{kind}') == 1), kind
+    # The step taken is the one at the limits, bit for bit.
+    reference = PlantSetup(PlantConfig()).build()
+    reference.step(reference.servicer.effort_limits,
+                   [BASE_FORCE, -BASE_FORCE, BASE_FORCE, BASE_TORQUE, BASE_TORQUE, -BASE_TORQUE])
+    q1, v1 = joint_state_arrays(received['states'][1], NAMES)
+    layout = reference.servicer.layout
+    np.testing.assert_array_equal(q1, reference.q[layout.arm_q])
+    np.testing.assert_array_equal(v1, reference.v[layout.arm_v])
+    # Within the limits nothing is clipped: the next tick's efforts go in as sent.
+    effort.publish(joint_state_msg(DT_NS, NAMES, [], [], np.full(7, 0.5)))
+    wrench.publish(wrench_msg(DT_NS, 'base', np.zeros(6)))
+    assert spin_until(lambda: len(received['states']) == 3)
+    reference.step(np.full(7, 0.5), np.zeros(6))
+    np.testing.assert_array_equal(joint_state_arrays(received['states'][2], NAMES)[0],
+                                  reference.q[layout.arm_q])
+    assert counted(received, 'saturated.joint_torque') == 1
+
+
+def test_a_step_the_integrator_refuses_is_counted_and_the_tick_runs_without_effort(graph):
+    """Whatever the core's step raises (ValueError: diverged, state kept), the node lives:
+    the efforts are rejected (kind 'diverged') and the tick runs with the actuators off."""
+    plant, effort, wrench, received, spin_until = graph
+    assert spin_until(lambda: len(received['states']) == 1)
+    core_step = plant._plant.step
+    calls = []
+
+    def diverging_once(joint, base_wrench):
+        calls.append(np.array(joint))
+        if len(calls) == 1:
+            raise ValueError('plant.state: integration diverged at t = 0.000 s; state kept')
+        core_step(joint, base_wrench)
+
+    plant._plant.step = diverging_once
+    effort.publish(joint_state_msg(0, NAMES, [], [], np.full(7, 0.5)))
+    wrench.publish(wrench_msg(0, 'base', np.zeros(6)))
+    assert spin_until(lambda: len(received['states']) == 2)
+    assert spin_until(lambda: rejected(received, 'diverged') == 1)
+    np.testing.assert_array_equal(calls[1], 0.0)                 # the retry: no effort
+    reference = PlantSetup(PlantConfig()).build()
+    reference.step(np.zeros(7), np.zeros(6))
+    np.testing.assert_array_equal(joint_state_arrays(received['states'][1], NAMES)[1],
+                                  reference.v[reference.servicer.layout.arm_v])
+    assert not plant._hold
+
+
+def status_msg(name, message, values=()):
+    status = DiagnosticStatus(name=name, message=message,
+                              values=[KeyValue(key=k, value=v) for k, v in values])
+    return DiagnosticArray(status=[status])
+
+
+def test_only_the_monitor_ends_the_episode_and_only_the_controller_steps_the_plant(graph):
+    """Issue defects 3 and 4: a status named episode_monitor with a verdict, from any other
+    node, stopped the plant; efforts from any node stepped it. Both are rejected, counted
+    ('untrusted'); the real monitor's verdict still stops it, and says so."""
+    plant, effort, wrench, received, spin_until = graph
+    intruder = rclpy.create_node('intruder')
+    monitor = rclpy.create_node('episode_monitor')
+    executor = plant.executor
+    executor.add_node(intruder)
+    executor.add_node(monitor)
+    try:
+        assert spin_until(lambda: len(received['states']) == 1)
+        fake_status = T.publisher(intruder, T.STATUS)
+        fake_effort = T.publisher(intruder, T.JOINT_EFFORT)
+        fake_wrench = T.publisher(intruder, T.BASE_WRENCH)
+        fake_status.publish(status_msg('episode_monitor', 'verdict: success', [('t', '3.0')]))
+        assert spin_until(lambda: rejected(received, 'untrusted') == 1)
+        fake_status.publish(status_msg('intruder', 'hello'))     # not the monitor's: ignored
+        fake_effort.publish(joint_state_msg(0, NAMES, [], [], np.full(7, 0.5)))
+        fake_wrench.publish(wrench_msg(0, 'base', np.zeros(6)))
+        assert spin_until(lambda: rejected(received, 'untrusted') == 3)
+        assert not plant._verdict_seen and plant._tick == 0 and plant._joint_tick == -1
+        # The controller's efforts step it.
+        effort.publish(joint_state_msg(0, NAMES, [], [], np.full(7, 0.5)))
+        wrench.publish(wrench_msg(0, 'base', np.zeros(6)))
+        assert spin_until(lambda: len(received['states']) == 2)
+        # The monitor's verdict stops it.
+        T.publisher(monitor, T.STATUS).publish(status_msg('episode_monitor',
+                                                          'verdict: success'))
+        assert spin_until(lambda: plant._verdict_seen)
+        effort.publish(joint_state_msg(DT_NS, NAMES, [], [], np.full(7, 0.5)))
+        wrench.publish(wrench_msg(DT_NS, 'base', np.zeros(6)))
+        spin_until(lambda: False, timeout=0.3)
+        assert len(received['states']) == 2
+        assert rejected(received, 'untrusted') == 3
+    finally:
+        executor.remove_node(intruder)
+        executor.remove_node(monitor)
+        intruder.destroy_node()
+        monitor.destroy_node()

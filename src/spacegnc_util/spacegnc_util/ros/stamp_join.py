@@ -13,10 +13,16 @@ complete tick:
 - :meth:`drop_before` forgets the ticks older than the one served, when they can no longer be.
 
 A second value of one input at one stamp replaces the first. What a node accepts (a stamp
-older than the tick it waits for, a sub-step it does not act on) is the node's to decide before
-it puts. At most ``limit`` stamps are kept: past that the oldest goes, so an input that never
-completes its tick cannot grow the memory (``limit`` is the history a topic of the graph keeps,
-``EPISODE_QOS``'s depth: a tick that far behind has lost its messages anyway).
+older than the tick it waits for, a sub-step it does not act on, one too far ahead) is the
+node's to decide before it puts. At most ``limit`` stamps are kept (``limit`` is the history a
+topic of the graph keeps, ``EPISODE_QOS``'s depth), so no input can grow the memory. Past it:
+
+- a stamp older than the last one taken goes first, the oldest of them (an input that never
+  completed its tick: a tick that far behind has lost its messages anyway);
+- else the stamp farthest ahead goes, the new one if it is that far: a flood of stamps in the
+  future never pushes out the tick the node is about to serve.
+
+:meth:`put` says how many values went, for the node to count.
 """
 
 from __future__ import annotations
@@ -39,17 +45,31 @@ class StampJoin:
         self._known = frozenset(self.names)
         self._limit = limit
         self._pending: dict[int, dict[Hashable, object]] = {}
+        self._taken = None                     # the last stamp taken
+        #: Values that went past the limit, in all.
+        self.dropped = 0
 
-    def put(self, name: Hashable, ns: int, value: object) -> None:
-        """Keep ``value`` of input ``name`` stamped ``ns`` (replacing one kept before)."""
+    def put(self, name: Hashable, ns: int, value: object) -> int:
+        """Keep ``value`` of input ``name`` stamped ``ns`` (replacing one kept before); how
+        many values went to keep the limit (0 but past it; 1 if it was this one)."""
         if name not in self._known:
             raise KeyError(f'{name!r} is not an input of this join ({self.names})')
         values = self._pending.get(ns)
+        dropped = 0
         if values is None:
             if len(self._pending) >= self._limit:
-                del self._pending[min(self._pending)]
+                oldest, farthest = min(self._pending), max(self._pending)
+                if self._taken is not None and oldest < self._taken:
+                    dropped = len(self._pending.pop(oldest))
+                elif ns > farthest:
+                    self.dropped += 1
+                    return 1
+                else:
+                    dropped = len(self._pending.pop(farthest))
             values = self._pending[ns] = {}
         values[name] = value
+        self.dropped += dropped
+        return dropped
 
     def take(self, ns: int, names: Iterable[Hashable] | None = None) -> tuple | None:
         """The values of ``names`` (all inputs by default) at ``ns``, in that order, removed
@@ -59,6 +79,7 @@ class StampJoin:
         if values is None or any(name not in values for name in names):
             return None
         taken = tuple(values.pop(name) for name in names)
+        self._taken = ns if self._taken is None else max(self._taken, ns)
         if not values:
             del self._pending[ns]
         return taken

@@ -53,16 +53,32 @@ def test_drop_before_forgets_the_older_ticks_only():
     assert join.add('b', 20, 'b') == (20, 'b')
 
 
-def test_past_the_limit_the_oldest_stamp_goes():
+def test_past_the_limit_a_stale_stamp_goes_first_the_oldest():
     join = StampJoin(('a', 'b'), limit=3)
-    for ns in (30, 10, 20):
+    for ns in (10, 20, 30):
         join.put('a', ns, ns)
-    join.put('b', 20, 'b')                        # a stamp already kept: nothing goes
-    assert join.stamps() == [10, 20, 30]
-    join.put('a', 40, 40)
-    assert join.stamps() == [20, 30, 40]
-    assert join.add('b', 10, 'late') is None      # 10 starts again, 20 (the oldest) goes
+        join.put('b', ns, ns)
+    assert join.take(20) == (20, 20)                # 10 is now stale: never served
+    assert join.put('a', 40, 40) == 0               # under the limit: nothing goes
     assert join.stamps() == [10, 30, 40]
+    assert join.put('a', 50, 50) == 2               # full: the stale 10 goes (both values)
+    assert join.stamps() == [30, 40, 50] and join.dropped == 2
+
+
+def test_past_the_limit_the_farthest_stamp_goes_never_the_next_tick():
+    """A flood of future stamps cannot push out the tick the node is about to serve."""
+    join = StampJoin(('state', 'segment'), limit=3)
+    join.put('state', 0, 's0')
+    for k in range(1, 1000):                        # the flood: 999 future segments
+        join.put('segment', 1000 + k, 'junk')
+    assert join.stamps() == [0, 1001, 1002] and join.dropped == 997
+    assert join.put('segment', 0, 'real') == 0      # a stamp kept: nothing goes
+    assert join.put('state', 10, 's10') == 1        # nearer than the junk: 1002 goes
+    assert join.stamps() == [0, 10, 1001]
+    assert join.take(0) == ('s0', 'real')
+    join.put('state', 20, 's20')
+    assert join.put('segment', 5000, 'junk') == 1   # full, farther than all: refused
+    assert join.stamps() == [10, 20, 1001]
 
 
 def test_inputs_may_be_any_hashable_and_unknown_ones_are_refused():
