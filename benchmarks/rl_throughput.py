@@ -1,9 +1,13 @@
 """Throughput of learning and acting: environment steps, PPO training steps, policy inference.
 
 Prints medians over ``--repeats``:
-- MotionSync-v0 steps per second, one environment in process (one step = 0.3 s = 30 ticks);
+- MotionSync-v0 steps per second, one environment in process (one step = 0.3 s = 30 ticks),
+  and a step's cost over that of its 30 control ticks (timed inside the same steps): what the
+  observation, reward, monitor samples and GJM add to the simulation;
 - the same with ``--n-envs`` environments in subprocesses (SB3 SubprocVecEnv: all cores);
-- PPO training steps per second (roll-outs and updates, the shipped config's settings);
+- PPO training steps per second (roll-outs and updates, the shipped config's settings: the
+  papers' 3 x 300 actor and critic), beside the environments' own rate and beside the learner
+  alone (the same PPO on a stand-in environment that costs nothing to step);
 - the learned guidance's latency per call (observation + 3 x 300 forward pass), what the
   guidance node spends every 0.3 s, and the classical baseline's for comparison;
 - the wall time and steps that produced the shipped policy (from its metadata).
@@ -18,6 +22,7 @@ import statistics
 import time
 from dataclasses import replace
 
+import gymnasium as gym
 import numpy as np
 import torch
 from drl_guidance.core.policy import SHIPPED_POLICY, load_policy
@@ -28,18 +33,32 @@ from drl_guidance.training.run import make_venv, new_model
 from episode_loop.core.loop import EpisodeSim
 from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from machine import describe
+from stable_baselines3.common.vec_env import DummyVecEnv
 
 
-def env_steps_per_second(steps: int) -> float:
+def env_steps_per_second(steps: int) -> tuple[float, float]:
+    """Steps per second of one env, and the steps' time over that of their control ticks."""
     env = MotionSyncEnv(duration=420.0)
     env.reset(seed=1)
     action = np.zeros(7, dtype=np.float32)
-    start = time.perf_counter()
-    for _ in range(steps):
-        _, _, terminated, truncated, _ = env.step(action)
-        if terminated or truncated:
-            env.reset()
-    return steps / (time.perf_counter() - start)
+    tick, in_ticks = EpisodeSim.tick, [0.0]
+
+    def timed_tick(sim: EpisodeSim) -> None:
+        begin = time.perf_counter()
+        tick(sim)
+        in_ticks[0] += time.perf_counter() - begin
+
+    EpisodeSim.tick = timed_tick
+    try:
+        start = time.perf_counter()
+        for _ in range(steps):
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+        wall = time.perf_counter() - start
+    finally:
+        EpisodeSim.tick = tick
+    return steps / wall, wall / in_ticks[0]
 
 
 def vec_steps_per_second(n_envs: int, steps: int) -> float:
@@ -55,11 +74,36 @@ def vec_steps_per_second(n_envs: int, steps: int) -> float:
     return rate
 
 
-def ppo_steps_per_second(n_envs: int, steps: int) -> float:
+class NullEnv(gym.Env):
+    """MotionSync-v0's spaces and episode length, stepping at no cost: PPO's learner alone."""
+
+    def __init__(self) -> None:
+        reference = MotionSyncEnv(duration=420.0)
+        self.observation_space = reference.observation_space
+        self.action_space = reference.action_space
+        self._length = round(reference.duration / reference.base_scenario.guidance_period)
+        self._steps = 0
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._steps = 0
+        return np.zeros(self.observation_space.shape, dtype=np.float32), {}
+
+    def step(self, action):
+        self._steps += 1
+        observation = np.zeros(self.observation_space.shape, dtype=np.float32)
+        return observation, 0.0, False, self._steps >= self._length, {}
+
+
+def ppo_steps_per_second(n_envs: int, steps: int, learner_alone: bool = False) -> float:
+    """PPO environment steps per second, on MotionSync-v0 or (``learner_alone``) on NullEnv."""
     torch.set_num_threads(1)
     config = replace(load_config(None), n_envs=n_envs)
-    venv = make_venv(config)
-    venv.set_attr('enabled', False)
+    if learner_alone:
+        venv = DummyVecEnv([NullEnv] * n_envs)
+    else:
+        venv = make_venv(config)
+        venv.set_attr('enabled', False)
     model = new_model(config, venv)
     model.learn(total_timesteps=config.ppo.n_steps * n_envs)       # warm-up: one update
     start = time.perf_counter()
@@ -89,16 +133,24 @@ def main() -> None:
     parser.add_argument('--ppo-steps', type=int, default=8192)
     args = parser.parse_args()
     print(describe())
-    single = statistics.median(env_steps_per_second(args.steps) for _ in range(args.repeats))
+    rates, ratios = zip(*(env_steps_per_second(args.steps) for _ in range(args.repeats)),
+                        strict=True)
+    single = statistics.median(rates)
     print(f'MotionSync-v0, 1 env in process: {single:.0f} steps/s '
-          f'({single * 0.3:.0f}x real time)')
+          f'({single * 0.3:.0f}x real time); a step costs {statistics.median(ratios):.2f}x '
+          'its 30 control ticks')
     vec = statistics.median(vec_steps_per_second(args.n_envs, args.steps)
                             for _ in range(args.repeats))
     print(f'MotionSync-v0, {args.n_envs} envs in subprocesses: {vec:.0f} steps/s '
           f'({vec / single:.2f}x one env)')
+    hidden = 'x'.join(map(str, load_config(None).ppo.hidden))
     ppo = statistics.median(ppo_steps_per_second(args.n_envs, args.ppo_steps)
                             for _ in range(args.repeats))
-    print(f'PPO training ({args.n_envs} envs, shipped config): {ppo:.0f} env steps/s')
+    learner = statistics.median(ppo_steps_per_second(args.n_envs, args.ppo_steps, True)
+                                for _ in range(args.repeats))
+    print(f'PPO training ({args.n_envs} envs, shipped config, {hidden} tanh actor and critic): '
+          f'{ppo:.0f} env steps/s, beside {vec:.0f} for the envs alone and {learner:.0f} for '
+          'the learner alone')
     for name in ('ppo', 'classical'):
         print(f'guidance latency per call, {name}: '
               f'{guidance_latency_us(name, 2000):.0f} us (median)')

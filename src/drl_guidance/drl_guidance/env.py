@@ -94,19 +94,20 @@ class MotionSyncEnv(gym.Env):
             self.servicer = ServicerModel(model)
         errors = self.sim.errors()
         self._potential = apf_potential(errors)
-        return self._observation(), self._info(errors)
+        return self._observation(), self._info(errors,
+                                               self.sim.setup.monitor.thresholds.inside(errors))
 
     def step(self, action: NDArray[np.float32]
              ) -> tuple[NDArray[np.float32], float, bool, bool, dict]:
         if self.sim is None:
             raise RuntimeError('step() before reset()')
-        action = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
+        action = np.asarray(action, dtype=float).reshape(-1).clip(-1.0, 1.0)
         _, errors = self.sim.step(action * self.max_joint_rate)[-1]   # the last 10 Hz sample
         potential = apf_potential(errors)
-        terms = apf_reward(self._potential, potential,
-                           self.sim.setup.monitor.thresholds.inside(errors))
+        inside = self.sim.setup.monitor.thresholds.inside(errors)
+        terms = apf_reward(self._potential, potential, inside)
         self._potential = potential
-        info = self._info(errors)
+        info = self._info(errors, inside)
         info['reward_terms'] = terms
         terminated = info['min_singular_value'] < self.sim.setup.monitor.min_singular_value
         return (self._observation(), float(sum(terms.values())), bool(terminated),
@@ -116,11 +117,11 @@ class MotionSyncEnv(gym.Env):
         return build_observation(self.sim.nav_state(), self.servicer, self.sim.last_rates,
                                  max_joint_rate=self.max_joint_rate)
 
-    def _info(self, errors: PoseErrors) -> dict[str, Any]:
+    def _info(self, errors: PoseErrors, inside: bool) -> dict[str, Any]:
         return {
             't': self.sim.t,
             'errors': errors,
-            'inside': self.sim.setup.monitor.thresholds.inside(errors),
+            'inside': inside,
             'min_singular_value': self.sim.smallest_singular_value(),
         }
 

@@ -116,15 +116,16 @@ class ComputedTorqueController:
         self._limit = np.concatenate((
             np.full(3, cfg.max_base_force), np.full(3, cfg.max_base_torque),
             np.minimum(cfg.max_joint_torque, self.servicer.effort_limits)))
+        self._lower = -self._limit
 
     def tracking_error(self, q: Vector, base_ref: BaseSetpoint, arm_ref: ArmSetpoint) -> Vector:
         """``e`` (nv,): base position and attitude errors in the base frame, then joints."""
-        rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
-        position_ref, rotation_ref = base_ref[0], base_ref[1]
+        # ``.dot`` rather than ``@``: the same product, half the call cost on 3 x 3 operands
+        rotation_t = pin.Quaternion(q[3:7]).toRotationMatrix().T
         e = np.empty(self.servicer.nv)
-        e[:3] = rotation.T @ (position_ref - q[:3])
-        e[3:6] = pin.log3(rotation.T @ rotation_ref)
-        e[6:] = arm_ref[0] - q[7:]
+        e[:3] = rotation_t.dot(base_ref[0] - q[:3])
+        e[3:6] = pin.log3(rotation_t.dot(base_ref[1]))
+        np.subtract(arm_ref[0], q[7:], out=e[6:])
         return e
 
     def compute(self, q: Vector, v: Vector, base_ref: BaseSetpoint,
@@ -134,9 +135,14 @@ class ComputedTorqueController:
         :param base_ref: ``(r*, R*, v_b*, a_b*)`` as from :meth:`BaseReference.at`.
         :param arm_ref: ``(q*, qd*, qdd*)`` as from :meth:`JointSegment.at`.
         """
-        v_ref = np.concatenate((base_ref[2], arm_ref[1]))
-        a_ref = np.concatenate((base_ref[3], arm_ref[2]))
-        a_cmd = (a_ref + self._kd * (v_ref - v)
-                 + self._kp * self.tracking_error(q, base_ref, arm_ref))
-        tau = self.servicer.inverse_dynamics(q, v, a_cmd).clip(-self._limit, self._limit)
+        # a_cmd = a* + K_d (v* - v) + K_p e, in place on fresh arrays, in that order
+        a_cmd = np.concatenate((base_ref[2], arm_ref[1]))
+        a_cmd -= v
+        a_cmd *= self._kd
+        a_cmd += np.concatenate((base_ref[3], arm_ref[2]))
+        kp_e = self.tracking_error(q, base_ref, arm_ref)
+        kp_e *= self._kp
+        a_cmd += kp_e
+        tau = self.servicer.inverse_dynamics(q, v, a_cmd)
+        tau.clip(self._lower, self._limit, out=tau)
         return Efforts(tau[:6], tau[6:])

@@ -52,9 +52,14 @@ class JointSegment:
     def at(self, t: float) -> tuple[Vector, Vector, Vector]:
         """``(q*, qd*, qdd*)`` at time ``t``."""
         tau = t - self.t0
-        return (self.positions + tau * (self.velocities + 0.5 * tau * self.accelerations),
-                self.velocities + tau * self.accelerations,
-                self.accelerations)
+        # q + tau (qd + (tau / 2) qdd) and qd + tau qdd, updated in place (every tick)
+        position = self.accelerations * (0.5 * tau)
+        position += self.velocities
+        position *= tau
+        position += self.positions
+        velocity = self.accelerations * tau
+        velocity += self.velocities
+        return position, velocity, self.accelerations
 
 
 @dataclass(frozen=True)
@@ -95,5 +100,5 @@ class BaseReference:
 
     def at(self, t: float) -> tuple[Vector, NDArray[np.float64], Vector, Vector]:
         """``(r* (3,) world, R* (3, 3), v_b* (6,) body frame, a_b* (6,))`` at time ``t``."""
-        rotation = pin.exp3(self.omega_world * (t - self.t0)) @ self._rotation0
+        rotation = pin.exp3(self.omega_world * (t - self.t0)).dot(self._rotation0)
         return self.position, rotation, self._twist, _ZERO6

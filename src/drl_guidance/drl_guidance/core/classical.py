@@ -62,18 +62,24 @@ class DlsConfig:
         require_non_negative('dls.nullspace_gain', self.nullspace_gain)
 
 
-def relative_goal_twist(nav: NavState) -> Vector:
+def relative_goal_twist(nav: NavState, rotation: NDArray[np.float64] | None = None) -> Vector:
     """The goal frame's twist relative to the (moving) base, in base axes, (6,).
 
     ``v_rel = R_b^T (v_g - v_b - w_b x (r_g - r_b))``, ``w_rel = R_b^T (w_g - w_b)``: zero when
     the base spins with the target about a common axis (paper 000's synchronised base).
+
+    :param rotation: ``nav.base_rotation``, when the caller has it already.
     """
-    rotation = nav.base_rotation
-    v_base = rotation @ nav.v[0:3]
-    w_base = rotation @ nav.v[3:6]
-    lever = nav.goal.translation - nav.q[0:3]
-    v_rel = nav.goal_twist[0:3] - v_base - np.cross(w_base, lever)
-    return np.concatenate((rotation.T @ v_rel, rotation.T @ (nav.goal_twist[3:6] - w_base)))
+    rotation = nav.base_rotation if rotation is None else rotation
+    v_base = rotation.dot(nav.v[0:3])
+    w_base = rotation.dot(nav.v[3:6])
+    w0, w1, w2 = w_base.tolist()
+    l0, l1, l2 = (nav.goal.translation - nav.q[0:3]).tolist()
+    # w_b x lever on floats, as np.cross computes it (which costs ~15 us on 3-vectors)
+    v_rel = nav.goal_twist[0:3] - v_base
+    v_rel -= (w1 * l2 - w2 * l1, w2 * l0 - w0 * l2, w0 * l1 - w1 * l0)
+    rotation_t = rotation.T
+    return np.concatenate((rotation_t.dot(v_rel), rotation_t.dot(nav.goal_twist[3:6] - w_base)))
 
 
 class DlsGuidance:
@@ -86,6 +92,8 @@ class DlsGuidance:
         n = self.servicer.layout.n_arm
         self._nominal = (np.zeros(n) if nominal_joints is None
                          else finite_vector('dls.nominal_joints', nominal_joints, n))
+        self._damping = self.config.damping ** 2 * np.eye(6)
+        self._identity = np.eye(n)
 
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
@@ -93,20 +101,20 @@ class DlsGuidance:
         q = nav.q[:servicer.nq]
         ee = servicer.ee_placement(q)
         rotation = nav.base_rotation
+        rotation_t = rotation.T
         jac_w = servicer.ee_jacobian(q)[:, servicer.layout.arm_v]
-        jac = np.vstack((rotation.T @ jac_w[:3], rotation.T @ jac_w[3:]))
+        jac = np.vstack((rotation_t.dot(jac_w[:3]), rotation_t.dot(jac_w[3:])))
         twist = np.concatenate((
-            cfg.position_gain * (rotation.T @ (nav.goal.translation - ee.translation)),
-            cfg.attitude_gain * (rotation.T @ pin.log3(nav.goal.rotation @ ee.rotation.T)),
+            cfg.position_gain * rotation_t.dot(nav.goal.translation - ee.translation),
+            cfg.attitude_gain * rotation_t.dot(pin.log3(nav.goal.rotation.dot(ee.rotation.T))),
         ))
         if cfg.feedforward:
-            twist += relative_goal_twist(nav)
-        gram = jac @ jac.T + cfg.damping ** 2 * np.eye(6)
-        pinv = jac.T @ np.linalg.inv(gram)
-        rates = pinv @ twist
+            twist += relative_goal_twist(nav, rotation)
+        pinv = jac.T.dot(np.linalg.inv(jac.dot(jac.T) + self._damping))
+        rates = pinv.dot(twist)
         if cfg.nullspace_gain > 0.0:
-            null = np.eye(jac.shape[1]) - pinv @ jac
-            rates += null @ (cfg.nullspace_gain * (self._nominal - nav.joints))
+            null = self._identity - pinv.dot(jac)
+            rates += null.dot(cfg.nullspace_gain * (self._nominal - nav.joints))
         peak = float(np.max(np.abs(rates)))
         if peak > cfg.max_joint_rate:
             rates *= cfg.max_joint_rate / peak

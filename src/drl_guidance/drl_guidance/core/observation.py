@@ -36,6 +36,7 @@ Choices the papers leave open:
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -77,11 +78,16 @@ OBSERVATION_LAYOUT: tuple[ObservationField, ...] = (
 OBSERVATION_SIZE = OBSERVATION_LAYOUT[-1].index.stop
 
 
+@functools.lru_cache(maxsize=8)
 def observation_scales(max_joint_rate: float = MAX_JOINT_RATE) -> NDArray[np.float64]:
-    """The (33,) divisors of :func:`build_observation` for a joint-rate bound, rad/s."""
+    """The (33,) divisors of :func:`build_observation` for a joint-rate bound, rad/s.
+
+    Cached (one bound per env, every step asks): the array is read-only.
+    """
     scales = np.empty(OBSERVATION_SIZE)
     for block in OBSERVATION_LAYOUT:
         scales[block.index] = max_joint_rate if block.rate_scaled else block.scale
+    scales.flags.writeable = False
     return scales
 
 
@@ -91,22 +97,21 @@ def raw_observation(nav: NavState, servicer: ServicerModel,
     layout = servicer.layout
     q = nav.q[:servicer.nq]
     v = nav.v[:servicer.nv]
-    rotation = nav.base_rotation
+    rotation_t = nav.base_rotation.T
     ee = servicer.ee_placement(q)
     ee_twist = servicer.ee_twist(q, v)
     twist_error = np.asarray(nav.goal_twist, dtype=float) - ee_twist
     last = np.asarray(last_rates, dtype=float).reshape(-1)
     if last.size != layout.n_arm:
         raise ValueError(f'last_rates: expected {layout.n_arm} values, got {last.size}')
-    return np.concatenate((
-        q[layout.arm_q] - Q_M0,
-        v[layout.arm_v],
-        rotation.T @ (nav.goal.translation - ee.translation),
-        rotation.T @ pin.log3(nav.goal.rotation @ ee.rotation.T),
-        rotation.T @ twist_error[:3],
-        rotation.T @ twist_error[3:],
-        last,
-    ))
+    # R_b^T on the four 3-vector blocks at once: (3, 3) . (3, 4)
+    in_base = rotation_t.dot(np.column_stack((
+        nav.goal.translation - ee.translation,
+        pin.log3(nav.goal.rotation.dot(ee.rotation.T)),
+        twist_error[:3],
+        twist_error[3:],
+    )))
+    return np.concatenate((q[layout.arm_q] - Q_M0, v[layout.arm_v], in_base.T.ravel(), last))
 
 
 def build_observation(nav: NavState, servicer: ServicerModel, last_rates: ArrayLike, *,

@@ -49,11 +49,11 @@ class EpisodeSim:
         self._samples_per_step = setup.samples_per_step
         self.nav = setup.navigation.build()
         # Perfect navigation is the identity, bit for bit (the navigation tests prove it):
-        # skipping it saves ~10 us a tick.
+        # skipping it saves ~10 us a tick, and ~10 us a target sample.
         self._perfect_nav = setup.navigation.config.is_zero
         self._measured_at = -1                    # plant step count of the last measurement
         self._measured = (self.plant.q[:self._n_ctrl_q], self.plant.v[:self._n_ctrl_v])
-        self._measure_target()
+        self._measure_target(self.goal())
 
     # --- state ---------------------------------------------------------------------------
     @property
@@ -78,7 +78,8 @@ class EpisodeSim:
     # --- navigation: each true state measured once, as nav_noise measures each message -----
     def _measure_servicer(self) -> tuple[Vector, Vector]:
         if self._perfect_nav:
-            return self.plant.q[:self._n_ctrl_q], self.plant.v[:self._n_ctrl_v]
+            q, v = self.plant.state               # read-only views, no copies
+            return q[:self._n_ctrl_q], v[:self._n_ctrl_v]
         steps = round(self.plant.t / self._dt)
         if steps != self._measured_at:
             q, v = self.plant.q, self.plant.v
@@ -90,23 +91,31 @@ class EpisodeSim:
             self._measured_at = steps
         return self._measured
 
-    def _measure_target(self) -> None:
-        goal = self.goal()
+    def _measure_target(self, goal: pin.SE3) -> None:
+        """Measure the target and the ``goal`` (the pose :meth:`goal` has now)."""
+        # The goal travels as a message does, (x, y, z, quaternion): the round trip is part of
+        # what guidance sees, with or without noise.
         goal_xyzquat = np.concatenate((goal.translation,
                                        pin.Quaternion(goal.rotation).coeffs()))
-        pose, twist = self.nav.measure_target(self.target.q, self.target.v)
+        pose, twist = self.target.q, self.target.v
+        if not self._perfect_nav:
+            pose, twist = self.nav.measure_target(pose, twist)
+            goal_xyzquat = self.nav.measure_goal(goal_xyzquat)
         self._measured_target = (pin.XYZQUATToSE3(pose), twist,
-                                 pin.XYZQUATToSE3(self.nav.measure_goal(goal_xyzquat)))
+                                 pin.XYZQUATToSE3(goal_xyzquat))
 
     def errors(self) -> PoseErrors:
         """The task's errors from the true states."""
-        q = self.plant.q
+        return self._errors(self.goal())
+
+    def _errors(self, goal: pin.SE3) -> PoseErrors:
+        q = self.plant.state[0]
         rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
-        return self.task.errors(rotation, self.plant.servicer.ee_placement(q), self.goal())
+        return self.task.errors(rotation, self.plant.servicer.ee_placement(q), goal)
 
     def smallest_singular_value(self) -> float:
         """Of the true servicer's Generalized Jacobian Matrix."""
-        return float(self.plant.servicer.gjm_singular_values(self.plant.q)[-1])
+        return float(self.plant.servicer.gjm_singular_values(self.plant.state[0])[-1])
 
     # --- stepping --------------------------------------------------------------------------
     def step(self, rates: Vector) -> list[tuple[float, PoseErrors]]:
@@ -118,13 +127,14 @@ class EpisodeSim:
             for _ in range(self._ticks_per_sample):
                 self.tick()
             self.target.step(self.setup.target.period)
-            self._measure_target()
-            series.append((self.t, self.errors()))
+            goal = self.goal()                    # once per sample, for navigation and errors
+            self._measure_target(goal)
+            series.append((self.t, self._errors(goal)))
         return series
 
     def tick(self) -> None:
         """One control period: the controller on the current state, then the plant."""
-        t = self.t
+        t = self.plant.t
         q, v = self._measure_servicer()
         efforts = self.controller.compute(q, v, self.base_reference.at(t), self.segment.at(t))
         self.plant.step(efforts.joint_torque, efforts.base_wrench)

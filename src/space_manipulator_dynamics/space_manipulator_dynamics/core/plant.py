@@ -97,14 +97,16 @@ class ServicerPlant:
         self._pending_locks = sorted(config.locks, key=lambda lock: lock.time)
         self._locked: list[int] = []      # indices into v
         self._free_flying = config.servicer.mode == 'free_flying'
+        self._has_payload_joint = layout.payload_v is not None
         self._tau = np.zeros(self.servicer.nv)
         self.reset(self.servicer.configuration() if q0 is None else q0, v0, t0)
 
     def reset(self, q: ArrayLike, v: ArrayLike | None = None, t: float = 0.0) -> None:
         """Set the state (``v`` default: at rest); joints already locked stay locked."""
-        self._q, self._v = self.servicer.check_state(
-            q, np.zeros(self.servicer.nv) if v is None else v)
-        self._v[self._locked] = 0.0
+        q, v = self.servicer.check_state(q, np.zeros(self.servicer.nv) if v is None else v)
+        v = v.copy()                      # the caller's arrays are neither kept nor changed
+        v[self._locked] = 0.0
+        self._set_state(q.copy(), v)
         self._t0 = float(t)
         self._steps = 0
 
@@ -122,6 +124,16 @@ class ServicerPlant:
         return self._v.copy()
 
     @property
+    def state(self) -> tuple[Vector, Vector]:
+        """``(q, v)`` without the copies of :attr:`q` and :attr:`v`, read-only (hot loops)."""
+        return self._q, self._v
+
+    def _set_state(self, q: Vector, v: Vector) -> None:
+        q.flags.writeable = False         # handed out by ``state``: nobody may change them
+        v.flags.writeable = False
+        self._q, self._v = q, v
+
+    @property
     def locked_joints(self) -> tuple[int, ...]:
         """Locked arm joints, 1-based."""
         return tuple(index - self.servicer.layout.arm_v.start + 1 for index in self._locked)
@@ -134,8 +146,9 @@ class ServicerPlant:
         if index in self._locked:
             return
         self._locked.append(index)
-        self._v = self._v + self._constraint_correction(self._q, self._v)
-        self._v[self._locked] = 0.0     # exact zero, not 1e-17
+        v = self._v + self._constraint_correction(self._q, self._v)
+        v[self._locked] = 0.0           # exact zero, not 1e-17
+        self._set_state(self._q, v)
 
     def step(self, joint_torque: ArrayLike, base_wrench: ArrayLike | None = None) -> None:
         """Advance one ``dt`` holding the efforts.
@@ -155,7 +168,7 @@ class ServicerPlant:
         while self._pending_locks and self._pending_locks[0].time <= self.t + 1e-12:
             self.lock_joint(self._pending_locks.pop(0).joint)
         self._tau = tau
-        if self._locked or self.servicer.layout.payload_v is not None:
+        if self._locked or self._has_payload_joint:
             acceleration = self._acceleration
         else:                         # the common case, without a Python layer per stage
             model, data, aba = self._model, self._data, pin.aba
@@ -166,7 +179,7 @@ class ServicerPlant:
         if not (all_finite(q) and all_finite(v)):
             raise ValueError(f'plant.state: integration diverged at t = {self.t:.3f} s; '
                              'state kept')
-        self._q, self._v = q, v
+        self._set_state(q, v)
         self._steps += 1
 
     # --- dynamics seen by the integrator ---------------------------------------------------

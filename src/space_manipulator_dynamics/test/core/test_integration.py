@@ -67,6 +67,19 @@ def test_rkmk4_is_fourth_order_on_the_lie_group():
     assert np.isclose(np.linalg.norm(final(0.04)[3:7]), 1.0, atol=1e-12)
 
 
+def test_rkmk4_leaves_its_inputs_and_the_accelerations_untouched():
+    servicer = ServicerModel(FLOATING)
+    integrator = LieGroupRK4(servicer.model)
+    q = servicer.configuration(joints=Q_M0)
+    v = np.linspace(-0.1, 0.1, servicer.nv)
+    held = np.linspace(0.2, -0.2, servicer.nv)     # an acceleration the caller keeps
+    copies = q.copy(), v.copy(), held.copy()
+    q1, v1 = integrator.step(q, v, 0.01, lambda q_, v_: held)
+    for array, copy in zip((q, v, held), copies, strict=True):
+        np.testing.assert_array_equal(array, copy)
+    np.testing.assert_allclose(v1, v + 0.01 * held, rtol=0, atol=1e-15)
+
+
 def test_free_floating_with_joint_torques_conserves_momentum():
     plant = start(FLOATING, np.random.default_rng(1))
     p0, l0 = plant.servicer.momentum(plant.q, plant.v)

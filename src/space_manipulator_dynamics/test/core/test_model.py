@@ -138,3 +138,15 @@ def test_visual_shapes_follow_the_links():
     np.testing.assert_allclose(link7.placement.translation,
                                ee.translation - ee.rotation[:, 0] * link7.size[2] / 2,
                                atol=1e-12)
+
+
+def test_inertia_matrices_mirror_the_triangle_pinocchio_fills(servicer):
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        q, _ = random_state(servicer, rng)
+        for full, algorithm in ((servicer.mass_matrix(q), pin.crba),
+                                (servicer.inverse_mass_matrix(q), pin.computeMinverse)):
+            upper = algorithm(servicer.model, servicer.model.createData(), q)
+            np.testing.assert_array_equal(full, np.triu(upper) + np.triu(upper, 1).T)
+        np.testing.assert_allclose(servicer.inverse_mass_matrix(q) @ servicer.mass_matrix(q),
+                                   np.eye(servicer.nv), atol=1e-9)

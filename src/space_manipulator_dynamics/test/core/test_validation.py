@@ -74,3 +74,20 @@ def test_locks_are_validated():
         ServicerPlant(PlantConfig(locks=(JointLock(joint=8),)))
     with pytest.raises(ValueError, match='plant.dt'):
         PlantConfig(dt=0.0)
+
+
+def test_state_is_the_state_without_copies_and_read_only():
+    plant = ServicerPlant(PlantConfig())
+    q0, v0 = np.array(plant.q), np.full(13, 0.01)
+    plant.reset(q0, v0)
+    v0[0] = 1.0                               # the caller's arrays are not the state
+    q, v = plant.state
+    assert v[0] == 0.01
+    np.testing.assert_array_equal(q, plant.q)
+    with pytest.raises(ValueError, match='read-only'):
+        q[0] = 1.0
+    plant.step(np.zeros(7), np.zeros(6))
+    np.testing.assert_array_equal(plant.state[1], plant.v)
+    assert not plant.state[1].flags.writeable
+    plant.lock_joint(2)
+    assert plant.state[1][7] == 0.0 and not plant.state[1].flags.writeable

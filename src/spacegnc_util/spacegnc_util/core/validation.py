@@ -34,10 +34,11 @@ def require_choice(field: str, value: str, choices: Sequence[str]) -> None:
 def all_finite(array: NDArray[np.float64]) -> bool:
     """True when no entry is NaN or Inf, for 1-D float arrays in hot loops.
 
-    ``x @ x`` is NaN or Inf as soon as one entry is (or the norm overflows, |x| > 1e154, which
-    is as bad): one C call, ~4x cheaper than ``np.isfinite(x).all()`` on short vectors.
+    The sum is NaN or Inf as soon as one entry is (or it overflows, |x| ~ 1e308, which is as
+    bad); on short vectors summing the Python floats is ~3x cheaper than
+    ``np.isfinite(x).all()`` and ~2x cheaper than ``x @ x``.
     """
-    return math.isfinite(array @ array)
+    return math.isfinite(sum(array.tolist()))
 
 
 def finite_vector(field: str, value: ArrayLike, size: int | None = None) -> NDArray[np.float64]:
@@ -47,9 +48,11 @@ def finite_vector(field: str, value: ArrayLike, size: int | None = None) -> NDAr
     wrong-sized array is stopped at the door instead of propagating into the state.
     """
     try:
-        array = np.asarray(value, dtype=np.float64).reshape(-1)
+        array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f'{field}: not a numeric vector ({exc})') from None
+    if array.ndim != 1:               # the reshape costs as much as the rest when not needed
+        array = array.reshape(-1)
     if size is not None and array.size != size:
         raise ValueError(f'{field}: expected {size} values, got {array.size}')
     if not all_finite(array):     # hot path: no message built unless it fails
