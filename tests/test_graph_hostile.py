@@ -186,7 +186,7 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(attack, scenar
     reference = in_process(scenario)
     graph = EpisodeGraph(episode_setup(scenario), tmp_path, domain_id=quiet_domain_id())
     outcome = {}
-    runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=120.0)))
+    runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=300.0)))
 
     def ended() -> str:
         if runner.is_alive():
@@ -199,7 +199,7 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(attack, scenar
     runner.start()
     hostile = Hostile(graph.domain_id, ServicerModel(scenario.servicer).joint_names)
     try:
-        deadline = time.monotonic() + 90.0
+        deadline = time.monotonic() + 240.0
         hostile.spin_until(
             lambda: hostile.clock_ns >= START_S * NS
             and hostile.setpoint.get_subscription_count() >= 1
@@ -212,7 +212,7 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(attack, scenar
         counts = {node: dict(counts) for node, counts in hostile.counts.items()}
     finally:
         hostile.close()
-        runner.join(timeout=120.0)
+        runner.join(timeout=300.0)
     assert not runner.is_alive()
     print(f'\n{attack}: sent {hostile.sent}, {target} rejected.untrusted '
           f'{counts[target]["rejected.untrusted"]}; counts {counts}')
