@@ -1,0 +1,185 @@
+"""Soak: many consecutive ROS-backend runs in one campaign, the path users run overnight.
+
+Runs ``spacegnc mc SCENARIO --backend ros --record`` (every run recorded, ``--runs`` runs of
+``--duration`` s) as a child process while a sampler reads ``/proc`` every second: each graph
+node's resident memory (by node and run, from its command line), and the processes left once a
+run's row is written. Afterwards it checks, and prints with the machine:
+
+- every run has one row and none ended without a verdict (``no_verdict``/``timeout`` causes);
+- no process of the campaign is left, no ``/dev/shm`` participant segment it made, no domain
+  claim held (``<tmp>/spacegnc-domains``);
+- every bag reads complete (``episode_bags.info``);
+- each node's peak RSS is flat: the median over the last tenth of the runs within 10 % of the
+  median over runs 2-11 (after warm-up);
+- the success column equals the in-process campaign's on the same seeds (run here after).
+
+Exits 1 on any failed check. The CI's short samples of the same properties are
+``tests/test_campaign_backends.py`` and ``tests/test_graph_faults.py``.
+
+    source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/soak.py --runs 100
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import fcntl
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections import defaultdict
+from pathlib import Path
+
+from episode_bags import info
+from machine import describe
+
+#: A graph node's command line: its executable (``lib/<package>/<node>``), then ``--ros-args``
+#: with the episode file in its run's folder.
+NODE_RE = re.compile(r'/lib/\w+/(\w+) --ros-args')
+RUN_RE = re.compile(r'run_(\d{5})')
+
+
+def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
+    """``pid -> (node name or 'worker', run index or None, RSS kB)`` of every live process whose
+    command line mentions ``out`` (the campaign, its workers and their graphs' nodes)."""
+    found = {}
+    for entry in os.scandir('/proc'):
+        if not entry.name.isdigit():
+            continue
+        try:
+            cmdline = Path(entry.path, 'cmdline').read_bytes().replace(b'\0', b' ').decode()
+            status = Path(entry.path, 'status').read_text()
+        except OSError:
+            continue
+        if str(out) not in cmdline:
+            continue
+        rss = re.search(r'VmRSS:\s+(\d+)', status)
+        node = NODE_RE.search(cmdline)
+        run = RUN_RE.search(cmdline)
+        found[int(entry.name)] = (node.group(1) if node else 'campaign',
+                                  int(run.group(1)) if run else None,
+                                  int(rss.group(1)) if rss else 0)
+    return found
+
+
+def sample(out: Path, peaks: dict[tuple[str, int], int], stop: threading.Event) -> None:
+    """Keep each (node, run)'s peak RSS in ``peaks`` until ``stop``."""
+    while not stop.wait(1.0):
+        for name, run, rss in campaign_processes(out).values():
+            if run is not None and name != 'campaign':
+                peaks[name, run] = max(peaks.get((name, run), 0), rss)
+
+
+def shm_segments() -> set[str]:
+    """Fast DDS participant segments in /dev/shm (port files are its cache: kept by design)."""
+    return {p.name for p in Path('/dev/shm').glob('fastrtps_*') if 'port' not in p.name}
+
+
+def held_claims() -> set[str]:
+    """Domain claims some process holds now."""
+    held = set()
+    for lock in (Path(tempfile.gettempdir()) / 'spacegnc-domains').glob('*.lock'):
+        with lock.open('a') as stream:
+            try:
+                fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                held.add(lock.name)
+    return held
+
+
+def rows(out: Path) -> list[dict[str, str]]:
+    with (out / 'results.csv').open() as stream:
+        return list(csv.DictReader(stream))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--runs', type=int, default=100)
+    parser.add_argument('--duration', type=float, default=60.0)
+    parser.add_argument('--scenario', default='motion_sync')
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--out', default='', help='campaign folder (default: a temp)')
+    args = parser.parse_args(argv)
+    out = Path(args.out or tempfile.mkdtemp(prefix='soak_')).resolve()
+    spacegnc = Path(sys.executable).parent / 'spacegnc'
+    common = [args.scenario, '--runs', str(args.runs), '--duration', str(args.duration),
+              '--seed', str(args.seed)]
+    print(describe())
+    print(f'soak: {args.runs} ROS-backend runs of {args.duration:g} s ({args.scenario}, seed '
+          f'{args.seed}), every run recorded, in {out}', flush=True)
+    shm_before, claims_before = shm_segments(), held_claims()   # others' (another graph's)
+    peaks: dict[tuple[str, int], int] = {}
+    stop = threading.Event()
+    sampler = threading.Thread(target=sample, args=(out, peaks, stop), daemon=True)
+    start = time.monotonic()
+    sampler.start()
+    ros = subprocess.run([str(spacegnc), 'mc', *common, '--backend', 'ros', '--record',
+                          '--out', str(out / 'ros')], stdout=subprocess.DEVNULL)
+    wall = time.monotonic() - start
+    stop.set()
+    sampler.join()
+    failures = []
+    if ros.returncode not in (0, 1):     # 1: some run failed its verdict, reported below
+        failures.append(f'spacegnc mc exited {ros.returncode}')
+    time.sleep(2.0)
+    left = campaign_processes(out)
+    if left:
+        failures.append(f'{len(left)} processes left: {sorted(set(v[0] for v in left.values()))}')
+    new_shm = shm_segments() - shm_before
+    if new_shm:
+        failures.append(f'{len(new_shm)} shared-memory segments left: {sorted(new_shm)[:4]}')
+    claims = held_claims() - claims_before
+    if claims:
+        failures.append(f'domain claims held: {sorted(claims)}')
+    ros_rows = rows(out / 'ros')
+    hung = [r['run'] for r in ros_rows if r.get('cause') in ('no_verdict', 'timeout', 'error')]
+    if len(ros_rows) != args.runs or hung:
+        failures.append(f'{len(ros_rows)} rows of {args.runs}; without a verdict: {hung}')
+    bags = sorted((out / 'ros' / 'runs').glob('run_*/bag'))
+    unreadable = [b.parent.name for b in bags if not info(b).complete]
+    if len(bags) != args.runs or unreadable:
+        failures.append(f'{len(bags)} bags of {args.runs}; not complete: {unreadable}')
+    print(f'{args.runs} runs in {wall:.0f} s wall ({wall / args.runs:.1f} s a run), '
+          f'{len(bags)} bags, {sum(b.stat().st_size for f in bags for b in f.iterdir()) / 1e6:.0f}'
+          f' MB')
+    by_node: dict[str, dict[int, int]] = defaultdict(dict)
+    for (name, run), rss in peaks.items():
+        by_node[name][run] = rss
+    tenth = max(1, args.runs // 10)
+    print('node              peak RSS MB: runs 2-11 | last tenth | change')
+    for name, series in sorted(by_node.items()):
+        warm = [series[r] for r in range(1, 11) if r in series]
+        last = [series[r] for r in range(args.runs - tenth, args.runs) if r in series]
+        if not warm or not last:
+            continue
+        before, after = statistics.median(warm), statistics.median(last)
+        change = after / before - 1.0
+        print(f'{name:<17} {before / 1e3:8.1f} | {after / 1e3:8.1f} | {change:+.1%}')
+        if abs(change) > 0.10:
+            failures.append(f'{name}: peak RSS changed {change:+.1%} from warm-up to the end')
+    inproc = subprocess.run([str(spacegnc), 'mc', *common, '--backend', 'inproc', '--out',
+                             str(out / 'inproc')], stdout=subprocess.DEVNULL)
+    if inproc.returncode not in (0, 1):
+        failures.append(f'the in-process campaign exited {inproc.returncode}')
+    else:
+        ros_success = {r['run']: r['success'] for r in ros_rows}
+        in_success = {r['run']: r['success'] for r in rows(out / 'inproc')}
+        differ = sorted(k for k in in_success if ros_success.get(k) != in_success[k])
+        print(f'success: ros {sum(v == "True" for v in ros_success.values())}/{len(ros_success)}'
+              f', in process {sum(v == "True" for v in in_success.values())}/{len(in_success)}'
+              f'; runs that differ: {differ or "none"}')
+        if differ:
+            failures.append(f'success differs from in process on runs {differ}')
+    for failure in failures:
+        print('FAIL:', failure)
+    print('soak: all checks passed' if not failures else f'soak: {len(failures)} checks failed')
+    return 1 if failures else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
