@@ -6,8 +6,9 @@ node's resident memory (by node and run, from its command line), and the process
 run's row is written. Afterwards it checks, and prints with the machine:
 
 - every run has one row and none ended without a verdict (``no_verdict``/``timeout`` causes);
-- no process of the campaign is left, no ``/dev/shm`` participant segment it made, no domain
-  claim held (``<tmp>/spacegnc-domains``);
+- no process of the campaign is left, nor a ``/dev/shm`` participant segment its nodes held,
+  nor the claim of a domain they ran on (``<tmp>/spacegnc-domains``): what the sampler saw
+  them hold, so that other graphs on the machine do not count;
 - every bag reads complete (``episode_bags.info``);
 - each node's peak RSS is flat: the median over the last tenth of the runs within 10 % of the
   median over runs 2-11 (after warm-up);
@@ -33,9 +34,11 @@ import tempfile
 import threading
 import time
 from collections import defaultdict
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from episode_bags import info
+from episode_loop.graph import shm_locks, shm_port
 from machine import describe
 
 #: A graph node's command line: its executable (``lib/<package>/<node>``), then ``--ros-args``
@@ -67,23 +70,50 @@ def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
     return found
 
 
-def sample(out: Path, peaks: dict[tuple[str, int], int], stop: threading.Event) -> None:
-    """Keep each (node, run)'s peak RSS in ``peaks`` until ``stop``."""
+def sample(out: Path, seen: Seen, stop: threading.Event) -> None:
+    """Keep each (node, run)'s peak RSS, the shared memory its nodes hold and the domains they
+    run on, in ``seen``, until ``stop``."""
     while not stop.wait(1.0):
-        for name, run, rss in campaign_processes(out).values():
-            if run is not None and name != 'campaign':
-                peaks[name, run] = max(peaks.get((name, run), 0), rss)
+        for pid, (name, run, rss) in campaign_processes(out).items():
+            if run is None or name == 'campaign':
+                continue
+            seen.peaks[name, run] = max(seen.peaks.get((name, run), 0), rss)
+            seen.shm.update(shm_locks(pid))
+            try:
+                environ = Path(f'/proc/{pid}/environ').read_bytes().split(b'\0')
+            except OSError:
+                continue
+            seen.domains.update(int(v.split(b'=')[1]) for v in environ
+                                if v.startswith(b'ROS_DOMAIN_ID='))
 
 
-def shm_segments() -> set[str]:
-    """Fast DDS participant segments in /dev/shm (port files are its cache: kept by design)."""
-    return {p.name for p in Path('/dev/shm').glob('fastrtps_*') if 'port' not in p.name}
+@dataclass
+class Seen:
+    """What the sampler saw of the campaign's nodes."""
+
+    peaks: dict[tuple[str, int], int] = field(default_factory=dict)
+    shm: set[str] = field(default_factory=set)        # lock files in /dev/shm they held
+    domains: set[int] = field(default_factory=set)
 
 
-def held_claims() -> set[str]:
-    """Domain claims some process holds now."""
+def shm_left(locks: set[str]) -> list[str]:
+    """What of the nodes' shared memory is still there: a participant segment or its lock
+    (port files are Fast DDS's cache of a port, kept after a clean exit too, by design)."""
+    left = []
+    for lock in locks:
+        if shm_port(lock) is not None:
+            continue
+        left += [name for name in (lock, lock[:-3]) if (Path('/dev/shm') / name).exists()]
+    return sorted(left)
+
+
+def held_claims(domains: set[int]) -> set[str]:
+    """Those of ``domains`` whose spacegnc claim some process holds now."""
     held = set()
-    for lock in (Path(tempfile.gettempdir()) / 'spacegnc-domains').glob('*.lock'):
+    folder = Path(tempfile.gettempdir()) / 'spacegnc-domains'
+    for lock in (folder / f'{d}.lock' for d in sorted(domains)):
+        if not lock.exists():
+            continue
         with lock.open('a') as stream:
             try:
                 fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -112,10 +142,9 @@ def main(argv: list[str] | None = None) -> int:
     print(describe())
     print(f'soak: {args.runs} ROS-backend runs of {args.duration:g} s ({args.scenario}, seed '
           f'{args.seed}), every run recorded, in {out}', flush=True)
-    shm_before, claims_before = shm_segments(), held_claims()   # others' (another graph's)
-    peaks: dict[tuple[str, int], int] = {}
+    seen = Seen()
     stop = threading.Event()
-    sampler = threading.Thread(target=sample, args=(out, peaks, stop), daemon=True)
+    sampler = threading.Thread(target=sample, args=(out, seen, stop), daemon=True)
     start = time.monotonic()
     sampler.start()
     ros = subprocess.run([str(spacegnc), 'mc', *common, '--backend', 'ros', '--record',
@@ -130,12 +159,12 @@ def main(argv: list[str] | None = None) -> int:
     left = campaign_processes(out)
     if left:
         failures.append(f'{len(left)} processes left: {sorted(set(v[0] for v in left.values()))}')
-    new_shm = shm_segments() - shm_before
-    if new_shm:
-        failures.append(f'{len(new_shm)} shared-memory segments left: {sorted(new_shm)[:4]}')
-    claims = held_claims() - claims_before
+    left_shm = shm_left(seen.shm)
+    if left_shm:
+        failures.append(f'{len(left_shm)} shared-memory files of its nodes left: {left_shm[:4]}')
+    claims = held_claims(seen.domains)
     if claims:
-        failures.append(f'domain claims held: {sorted(claims)}')
+        failures.append(f'claims of its domains held: {sorted(claims)}')
     ros_rows = rows(out / 'ros')
     hung = [r['run'] for r in ros_rows if r.get('cause') in ('no_verdict', 'timeout', 'error')]
     if len(ros_rows) != args.runs or hung:
@@ -144,11 +173,12 @@ def main(argv: list[str] | None = None) -> int:
     unreadable = [b.parent.name for b in bags if not info(b).complete]
     if len(bags) != args.runs or unreadable:
         failures.append(f'{len(bags)} bags of {args.runs}; not complete: {unreadable}')
+    print(f'{len(seen.domains)} domains, {len(seen.shm)} shared-memory locks held by its nodes')
     print(f'{args.runs} runs in {wall:.0f} s wall ({wall / args.runs:.1f} s a run), '
           f'{len(bags)} bags, {sum(b.stat().st_size for f in bags for b in f.iterdir()) / 1e6:.0f}'
           f' MB')
     by_node: dict[str, dict[int, int]] = defaultdict(dict)
-    for (name, run), rss in peaks.items():
+    for (name, run), rss in seen.peaks.items():
         by_node[name][run] = rss
     tenth = max(1, args.runs // 10)
     print('node              peak RSS MB: runs 2-11 | last tenth | change')

@@ -679,6 +679,13 @@ class GraphFuzzer(GraphClient):
     def stamps(self) -> Stamps:
         return replace(self.plan.stamps, clock_ns=self.clock_ns)
 
+    def drain(self, most: int = 50) -> None:
+        """Serve what is ready (up to ``most`` callbacks): one ``spin_once`` serves one, and the
+        nodes' statuses queued ahead of /clock left the clock seconds stale under load, so a
+        'future' stamp could be the monitor's past by the time it came (counted as nothing)."""
+        for _ in range(most):
+            self.executor.spin_once(timeout_sec=0.0)
+
     def counted(self) -> bool:
         """Each node has counted at least what it was sent (the lossy readers aside)."""
         return all(self.counts[node][key] >= count
@@ -743,7 +750,7 @@ class GraphFuzzer(GraphClient):
             n = min(batch, per_topic - sent)
             for i in range(n):
                 if i % 10 == 0:         # the newest clock: the future stays ahead of the graph
-                    self.executor.spin_once(timeout_sec=0.0)
+                    self.drain()
                     stamps = self.stamps()
                 for fuzz_topic in self.plan.topics:
                     self.send(fuzz_topic, stamps)
