@@ -54,6 +54,10 @@ services:
     <<: *node
     command: ["run", "target_sim", "target_sim", "--ros-args",
               "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true"]
+  state_publisher:
+    <<: *node
+    command: ["run", "space_manipulator_dynamics", "state_publisher", "--ros-args",
+              "-p", "episode_file:=/episode/episode.yaml", "-p", "use_sim_time:=true"]
   plant_sim:
     <<: *node
     command: ["run", "space_manipulator_dynamics", "plant_sim", "--ros-args",

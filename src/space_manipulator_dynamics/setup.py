@@ -13,6 +13,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/urdf', glob(package_name + '/urdf/*.urdf')),
+        ('share/' + package_name + '/viz', glob('viz/*')),
     ],
     package_data={package_name: ['urdf/*.urdf']},
     install_requires=['setuptools'],
@@ -24,5 +25,6 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': [
         'plant_sim = space_manipulator_dynamics.plant_sim_node:main',
+        'state_publisher = space_manipulator_dynamics.state_publisher_node:main',
     ]},
 )

@@ -128,6 +128,10 @@ EPISODE_GRAPH = (
         ('episode_file', EPISODE_FILE), ('use_sim_time', True))),
     NodeSpec('target_sim', 'target_sim', (
         ('episode_file', EPISODE_FILE), ('use_sim_time', True))),
+    # TF and robot_description for RViz2 and Foxglove: a listener nothing waits for (the
+    # states' transient-local history gives it tick 0 however late it joins).
+    NodeSpec('space_manipulator_dynamics', 'state_publisher', (
+        ('episode_file', EPISODE_FILE), ('use_sim_time', True))),
     # Tick 0 waits for the subscribers of servicer/joint_states: nav_noise and the monitor
     # (and the recorder); the plant leads the monitor by 0.5 s at most.
     NodeSpec('space_manipulator_dynamics', 'plant_sim', (

@@ -205,6 +205,8 @@ def test_spacegnc_launch_starts_the_episode_nodes_with_their_parameters():
          ['-p', episode, '-p', 'use_sim_time:=true', '-p', 'policy_file:=ppo']),
         ('nav_noise', 'navigation', 'nav_noise', ['-p', episode, '-p', 'use_sim_time:=true']),
         ('target_sim', 'target_sim', 'target_sim', ['-p', episode, '-p', 'use_sim_time:=true']),
+        ('state_publisher', 'space_manipulator_dynamics', 'state_publisher',
+         ['-p', episode, '-p', 'use_sim_time:=true']),
         ('plant_sim', 'space_manipulator_dynamics', 'plant_sim',
          ['-p', episode, '-p', 'mode:=lockstep', '-p', 'min_subscribers:=3',
           '-p', 'max_lead:=0.5', '-p', 'recorder:=recorder']),
@@ -215,7 +217,8 @@ def test_spacegnc_launch_starts_the_episode_nodes_with_their_parameters():
     assert EPISODE_NODES == (
         ('episode_loop', 'episode_monitor'), ('ctc_controller', 'ctc_controller'),
         ('drl_guidance', 'guidance'), ('navigation', 'nav_noise'),
-        ('target_sim', 'target_sim'), ('space_manipulator_dynamics', 'plant_sim'))
+        ('target_sim', 'target_sim'), ('space_manipulator_dynamics', 'state_publisher'),
+        ('space_manipulator_dynamics', 'plant_sim'))
 
 
 def test_every_topic_is_published_by_a_node_of_the_table():

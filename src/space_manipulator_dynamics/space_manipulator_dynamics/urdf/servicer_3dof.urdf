@@ -11,7 +11,7 @@
   Initial joints (Table 4): (0, pi/2, 0) rad.
 -->
 <robot name="servicer_3dof">
-  <link name="base">
+  <link name="base_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1000"/>
@@ -27,7 +27,7 @@
     </collision>
   </link>
   <joint name="mount_fixed" type="fixed">
-    <parent link="base"/>
+    <parent link="base_link"/>
     <child link="mount"/>
     <origin xyz="0 0 0.6" rpy="0 0 0"/>
   </joint>

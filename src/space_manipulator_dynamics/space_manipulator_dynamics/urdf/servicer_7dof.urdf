@@ -3,8 +3,9 @@
   spacegnc servicer: a 6-DOF free-flying spacecraft carrying a 7-DOF arm (papers 000/001/002).
 
   The free-flyer joint of the base is added by Pinocchio (JointModelFreeFlyer), not declared here.
-  Frames: "base" is the spacecraft body frame at its centre of mass; the arm is mounted on the +x
-  face and the end-effector frame "ee" has its x axis along the approach direction.
+  Frames (REP 105 names): "base_link" is the spacecraft body frame at its centre of mass; the
+  arm is mounted on the +x face and the end-effector frame "ee" has its x axis along the
+  approach direction.
 
   Base: uniform box 1.6 x 1.6 x 1.6 m, 750 kg.
   Arm (55 kg): 3 shoulder joints (yaw z, pitch +y, roll x), elbow (pitch -y), 3 wrist joints
@@ -19,7 +20,7 @@
   Joint limits are +-2 pi (the papers' angles reach 285 deg); efforts 40 N m, rates 0.2 rad/s.
 -->
 <robot name="servicer_7dof">
-  <link name="base">
+  <link name="base_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="750"/>
@@ -36,7 +37,7 @@
   </link>
   <!-- joint 1: shoulder yaw -->
   <joint name="joint1" type="revolute">
-    <parent link="base"/>
+    <parent link="base_link"/>
     <child link="link1"/>
     <origin xyz="0.9 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>

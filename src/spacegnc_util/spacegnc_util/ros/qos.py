@@ -19,6 +19,13 @@ EPISODE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL,
                          history=HistoryPolicy.KEEP_LAST, depth=1000)
 
+#: Of what is published once and holds until replaced: ``robot_description`` and
+#: ``/tf_static``, with the QoS ``robot_state_publisher`` and tf2's static broadcaster give them
+#: (reliable, transient local, keep-last 1), so RViz2 and a late recorder get the latest.
+LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                         history=HistoryPolicy.KEEP_LAST, depth=1)
+
 #: Lease of a node's liveliness: a process that dies is noticed this long after.
 ALIVE_LEASE = Duration(seconds=5.0)
 

@@ -22,11 +22,12 @@ from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Empty
+from std_msgs.msg import Empty, String
+from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from .qos import ALIVE_QOS, EPISODE_QOS
+from .qos import ALIVE_QOS, EPISODE_QOS, LATCHED_QOS
 
 #: :attr:`Topic.publisher` of a topic every node of the graph publishes on.
 EVERY_NODE = '*'
@@ -59,6 +60,14 @@ TARGET_ODOM = Topic('target/odom', Odometry, EPISODE_QOS, 'target_sim')
 GRASP_POSE = Topic('target/grasp/pose', PoseStamped, EPISODE_QOS, 'target_sim')
 TARGET_MARKERS = Topic('target/markers', MarkerArray, EPISODE_QOS, 'target_sim')
 
+# --- what RViz2 and Foxglove show (state_publisher, as robot_state_publisher does) ------------
+#: ``/tf`` and ``/tf_static`` are global, as tf2 listeners expect (one episode per domain: a
+#: shared domain would mix the episodes' trees); ``robot_description`` is relative, as
+#: ``robot_state_publisher`` publishes it.
+TF = Topic('/tf', TFMessage, EPISODE_QOS, 'state_publisher')
+TF_STATIC = Topic('/tf_static', TFMessage, LATCHED_QOS, 'state_publisher')
+ROBOT_DESCRIPTION = Topic('robot_description', String, LATCHED_QOS, 'state_publisher')
+
 
 # --- what navigation measures of them (nav_noise) -------------------------------------------
 def measured(topic: Topic) -> Topic:
@@ -88,8 +97,8 @@ def alive(node: str) -> Topic:
 #: Every topic of one motion-synchronisation episode but the ``alive`` ones, by name.
 EPISODE_TOPICS = {topic.name: topic for topic in (
     CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, TARGET_ODOM, GRASP_POSE,
-    TARGET_MARKERS, NAV_JOINT_STATES, NAV_BASE_ODOM, NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT,
-    JOINT_EFFORT, BASE_WRENCH, STATUS)}
+    TARGET_MARKERS, TF, TF_STATIC, ROBOT_DESCRIPTION, NAV_JOINT_STATES, NAV_BASE_ODOM,
+    NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT, JOINT_EFFORT, BASE_WRENCH, STATUS)}
 
 
 def publisher(node: Node, topic: Topic, **kwargs: Any) -> Publisher:

@@ -1,0 +1,136 @@
+"""What RViz2 and Foxglove see of a recorded episode, checked without a GUI.
+
+A recorded graph episode is read back with rosbags (an implementation independent of our
+writer): the TF tree rebuilt from ``/tf`` and ``/tf_static`` connects every frame to ``world``
+at every tick of the 100 Hz plant, with no gap; the end effector it gives is the plant's
+forward kinematics (Pinocchio, from the recorded true states) to 1e-9; the URDF on
+``robot_description`` parses with Pinocchio to the plant's model.
+"""
+
+from collections import defaultdict
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks.motion_sync import episode_setup
+from episodes import near_goal
+from rosbags.highlevel import AnyReader
+from space_manipulator_dynamics.core.model import ServicerModel
+from spacegnc_util.ros import topics as T
+from spacegnc_util.ros.conversions import ns_from_stamp
+
+DT_NS = 10_000_000
+DURATION = 3.0
+TICKS = round(DURATION * 1e9 / DT_NS)
+LINKS = ('base_link', *(f'link{i}' for i in range(1, 8)), 'ee')
+
+
+def _se3(transform) -> pin.SE3:
+    t, r = transform.translation, transform.rotation
+    return pin.XYZQUATToSE3(np.array([t.x, t.y, t.z, r.x, r.y, r.z, r.w]))
+
+
+@pytest.fixture(scope='module')
+def recorded(tmp_path_factory):
+    """A 3 s episode recorded by the graph, read back with rosbags: (setup, messages by
+    topic as ``(stamp_ns, msg)``)."""
+    tmp = tmp_path_factory.mktemp('tf')
+    setup = episode_setup(near_goal(duration=DURATION))
+    bag = tmp / 'bag'
+    outcome = EpisodeGraph(setup, tmp / 'run', record=bag).run(240.0)
+    assert outcome.result is not None, (outcome.cause, outcome.logs.get('state_publisher'))
+    topics = {T.TF.resolved(), T.TF_STATIC.resolved(), T.ROBOT_DESCRIPTION.resolved(),
+              T.JOINT_STATES.resolved(), T.BASE_ODOM.resolved(), T.EE_POSE.resolved(),
+              T.TARGET_ODOM.resolved(), T.GRASP_POSE.resolved()}
+    messages = defaultdict(list)
+    with AnyReader([bag]) as reader:       # checks the schemas' RIHS01 hashes too
+        types = {c.topic: c.msgtype for c in reader.connections}
+        assert types[T.TF.resolved()] == 'tf2_msgs/msg/TFMessage'
+        assert types[T.ROBOT_DESCRIPTION.resolved()] == 'std_msgs/msg/String'
+        for connection, log_ns, raw in reader.messages(
+                [c for c in reader.connections if c.topic in topics]):
+            messages[connection.topic].append((log_ns, reader.deserialize(raw,
+                                                                          connection.msgtype)))
+    return setup, messages
+
+
+def _tree(messages) -> dict[int, dict[str, tuple[str, pin.SE3]]]:
+    """stamp -> child -> (parent, placement in parent) of ``/tf``, statics in every stamp."""
+    static = {t.child_frame_id: (t.header.frame_id, _se3(t.transform))
+              for _, msg in messages[T.TF_STATIC.resolved()] for t in msg.transforms}
+    by_stamp: dict[int, dict[str, tuple[str, pin.SE3]]] = defaultdict(dict)
+    for _, msg in messages[T.TF.resolved()]:
+        for t in msg.transforms:
+            by_stamp[ns_from_stamp(t.header.stamp)][t.child_frame_id] = (
+                t.header.frame_id, _se3(t.transform))
+    return {ns: {**static, **frames} for ns, frames in by_stamp.items()}
+
+
+def _in_world(frames: dict[str, tuple[str, pin.SE3]], child: str) -> pin.SE3:
+    """``child``'s placement in ``world``, walking up the tree (KeyError: not connected)."""
+    placement, seen = pin.SE3.Identity(), set()
+    while child != 'world':
+        assert child not in seen, f'a loop at {child}'
+        seen.add(child)
+        parent, pMc = frames[child]
+        placement, child = pMc * placement, parent
+    return placement
+
+
+def test_every_frame_is_connected_to_world_at_every_tick(recorded):
+    _, messages = recorded
+    tree = _tree(messages)
+    servicer_ticks = sorted(ns for ns, frames in tree.items() if 'base_link' in frames)
+    # 100 Hz with no gap, from tick 0 to the episode's end.
+    assert servicer_ticks == [k * DT_NS for k in range(TICKS + 1)]
+    for ns in servicer_ticks:
+        frames = tree[ns]
+        for link in LINKS:
+            _in_world(frames, link)
+    # The target and the goal, every target period, from tick 0.
+    for frame, topic in (('target', T.TARGET_ODOM), ('goal', T.GRASP_POSE)):
+        ticks = [ns for ns, frames in sorted(tree.items()) if frame in frames]
+        expected = [ns_from_stamp(m.header.stamp) for _, m in messages[topic.resolved()]]
+        assert ticks == expected and ticks[0] == 0, frame
+        assert all(tree[ns][frame][0] == 'world' for ns in ticks)
+
+
+def test_the_ee_frame_is_the_plant_forward_kinematics(recorded):
+    setup, messages = recorded
+    servicer = ServicerModel(setup.plant.config.servicer)
+    tree = _tree(messages)
+    joints = {ns_from_stamp(m.header.stamp): m for _, m in messages[T.JOINT_STATES.resolved()]}
+    bases = {ns_from_stamp(m.header.stamp): m for _, m in messages[T.BASE_ODOM.resolved()]}
+    ee_poses = {ns_from_stamp(m.header.stamp): m for _, m in messages[T.EE_POSE.resolved()]}
+    assert set(joints) == set(bases) == set(ee_poses) == {k * DT_NS for k in range(TICKS + 1)}
+    worst = 0.0
+    for ns, js in joints.items():
+        p, o = bases[ns].pose.pose.position, bases[ns].pose.pose.orientation
+        q = np.concatenate(([p.x, p.y, p.z, o.x, o.y, o.z, o.w], js.position))
+        fk = servicer.ee_placement(q)
+        tf_ee = _in_world(tree[ns], 'ee')
+        worst = max(worst, np.abs(tf_ee.homogeneous - fk.homogeneous).max())
+        pose = ee_poses[ns].pose
+        published = pin.XYZQUATToSE3(np.array([
+            pose.position.x, pose.position.y, pose.position.z, pose.orientation.x,
+            pose.orientation.y, pose.orientation.z, pose.orientation.w]))
+        assert np.abs(tf_ee.homogeneous - published.homogeneous).max() <= 1e-9, ns
+    assert worst <= 1e-9, worst
+
+
+def test_the_robot_description_is_the_plant_model(recorded):
+    setup, messages = recorded
+    (_, description), = messages[T.ROBOT_DESCRIPTION.resolved()]
+    parsed = pin.buildModelFromXML(description.data, pin.JointModelFreeFlyer())
+    plant = ServicerModel(setup.plant.config.servicer).model
+    assert list(parsed.names) == list(plant.names)
+    assert [f.name for f in parsed.frames] == [f.name for f in plant.frames]
+    for i in range(parsed.njoints):
+        assert parsed.jointPlacements[i].isApprox(plant.jointPlacements[i], 1e-12)
+        assert parsed.inertias[i].isApprox(plant.inertias[i], 1e-12)
+    np.testing.assert_array_equal(parsed.lowerPositionLimit, plant.lowerPositionLimit)
+    np.testing.assert_array_equal(parsed.effortLimit, plant.effortLimit)
+    # The plant adds the rotors' armature to the URDF (config.joint_armature): the one
+    # difference, and the only one.
+    np.testing.assert_array_equal(parsed.armature[:6], plant.armature[:6])
