@@ -7,11 +7,15 @@ forward kinematics (Pinocchio, from the recorded true states) to 1e-9; the URDF 
 ``robot_description`` parses with Pinocchio to the plant's model.
 """
 
+import json
+import re
 from collections import defaultdict
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 from episode_loop.graph import EpisodeGraph
 from episode_loop.tasks.motion_sync import episode_setup
 from episodes import near_goal
@@ -24,6 +28,7 @@ DT_NS = 10_000_000
 DURATION = 3.0
 TICKS = round(DURATION * 1e9 / DT_NS)
 LINKS = ('base_link', *(f'link{i}' for i in range(1, 8)), 'ee')
+VIZ = Path(__file__).resolve().parents[1] / 'src' / 'episode_loop' / 'viz'
 
 
 def _se3(transform) -> pin.SE3:
@@ -34,7 +39,7 @@ def _se3(transform) -> pin.SE3:
 @pytest.fixture(scope='module')
 def recorded(tmp_path_factory):
     """A 3 s episode recorded by the graph, read back with rosbags: (setup, messages by
-    topic as ``(stamp_ns, msg)``)."""
+    topic as ``(log_ns, msg)``, the bag's type of each topic)."""
     tmp = tmp_path_factory.mktemp('tf')
     setup = episode_setup(near_goal(duration=DURATION))
     bag = tmp / 'bag'
@@ -52,7 +57,7 @@ def recorded(tmp_path_factory):
                 [c for c in reader.connections if c.topic in topics]):
             messages[connection.topic].append((log_ns, reader.deserialize(raw,
                                                                           connection.msgtype)))
-    return setup, messages
+    return setup, messages, types
 
 
 def _tree(messages) -> dict[int, dict[str, tuple[str, pin.SE3]]]:
@@ -79,7 +84,7 @@ def _in_world(frames: dict[str, tuple[str, pin.SE3]], child: str) -> pin.SE3:
 
 
 def test_every_frame_is_connected_to_world_at_every_tick(recorded):
-    _, messages = recorded
+    _, messages, _ = recorded
     tree = _tree(messages)
     servicer_ticks = sorted(ns for ns, frames in tree.items() if 'base_link' in frames)
     # 100 Hz with no gap, from tick 0 to the episode's end.
@@ -97,7 +102,7 @@ def test_every_frame_is_connected_to_world_at_every_tick(recorded):
 
 
 def test_the_ee_frame_is_the_plant_forward_kinematics(recorded):
-    setup, messages = recorded
+    setup, messages, _ = recorded
     servicer = ServicerModel(setup.plant.config.servicer)
     tree = _tree(messages)
     joints = {ns_from_stamp(m.header.stamp): m for _, m in messages[T.JOINT_STATES.resolved()]}
@@ -120,7 +125,7 @@ def test_the_ee_frame_is_the_plant_forward_kinematics(recorded):
 
 
 def test_the_robot_description_is_the_plant_model(recorded):
-    setup, messages = recorded
+    setup, messages, _ = recorded
     (_, description), = messages[T.ROBOT_DESCRIPTION.resolved()]
     parsed = pin.buildModelFromXML(description.data, pin.JointModelFreeFlyer())
     plant = ServicerModel(setup.plant.config.servicer).model
@@ -134,3 +139,44 @@ def test_the_robot_description_is_the_plant_model(recorded):
     # The plant adds the rotors' armature to the URDF (config.joint_armature): the one
     # difference, and the only one.
     np.testing.assert_array_equal(parsed.armature[:6], plant.armature[:6])
+
+
+def _rviz_topics(node) -> set[str]:
+    """Every ``Topic: {Value: ...}`` and ``Description Topic`` of an RViz2 config."""
+    found = set()
+    if isinstance(node, dict):
+        for key, value in node.items():
+            if key in ('Topic', 'Description Topic') and isinstance(value, dict):
+                found.add(value['Value'])
+            found |= _rviz_topics(value)
+    elif isinstance(node, list):
+        for item in node:
+            found |= _rviz_topics(item)
+    return found
+
+
+def test_the_shipped_rviz_and_foxglove_views_name_topics_the_bag_has(recorded):
+    """What a GUI would subscribe to is in every recorded bag, with the type it draws."""
+    _, _, types = recorded
+    rviz = yaml.safe_load((VIZ / 'episode.rviz').read_text())
+    assert rviz['Visualization Manager']['Global Options']['Fixed Frame'] == 'world'
+    wanted = {'/robot_description': 'std_msgs/msg/String',
+              '/target/markers': 'visualization_msgs/msg/MarkerArray',
+              '/target/grasp/pose': 'geometry_msgs/msg/PoseStamped',
+              '/servicer/ee/pose': 'geometry_msgs/msg/PoseStamped'}
+    assert _rviz_topics(rviz) == set(wanted)
+    layout = json.loads((VIZ / 'foxglove_episode.json').read_text())
+    panels = layout['configById']
+    named = set(panels['3D!servicer']['topics']) | {
+        panels['3D!servicer']['layers']['urdf']['topic'],
+        panels['DiagnosticStatusPanel!monitor']['topicToRender']}
+    for panel in panels.values():
+        named |= {re.match(r'(/[\w/]+)', p['value']).group(1) for p in panel.get('paths', ())}
+    wanted |= {'/servicer/markers': 'visualization_msgs/msg/MarkerArray',
+               '/episode/status': 'diagnostic_msgs/msg/DiagnosticArray'}
+    assert named == set(wanted)
+    assert {topic: types.get(topic) for topic in wanted} == wanted
+    assert {T.TF.resolved(), T.TF_STATIC.resolved()} <= set(types)
+    # Every panel the layout places has a configuration, and only those.
+    placed = re.findall(r'"([\w]+![\w]+)"', json.dumps(layout['layout']))
+    assert sorted(placed) == sorted(panels)

@@ -13,7 +13,6 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/urdf', glob(package_name + '/urdf/*.urdf')),
-        ('share/' + package_name + '/viz', glob('viz/*')),
     ],
     package_data={package_name: ['urdf/*.urdf']},
     install_requires=['setuptools'],
