@@ -57,7 +57,7 @@ from spacegnc_util.ros.conversions import ns_from_stamp
 
 #: Every node of a recorded episode, the plant (the clock) and the recorder included.
 NODES = ('plant_sim', 'target_sim', 'nav_noise', 'ctc_controller', 'guidance',
-         'episode_monitor', 'recorder')
+         'state_publisher', 'episode_monitor', 'recorder')
 MODES = ('lockstep', 'realtime')
 #: Nodes whose death stops the plant's efforts: in realtime the safe hold must follow.
 EFFORT_PATH = ('nav_noise', 'ctc_controller')

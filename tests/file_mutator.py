@@ -61,7 +61,8 @@ KINDS = ('scenario', 'episode', 'urdf', 'policy', 'bag')
 NODES = (('space_manipulator_dynamics', 'plant_sim', 'plant'),
          ('target_sim', 'target_sim', 'target'), ('navigation', 'nav_noise', 'navigation'),
          ('ctc_controller', 'ctc_controller', 'controller'),
-         ('drl_guidance', 'guidance', 'guidance'), ('episode_loop', 'episode_monitor', 'monitor'))
+         ('drl_guidance', 'guidance', 'guidance'), ('episode_loop', 'episode_monitor', 'monitor'),
+         ('space_manipulator_dynamics', 'state_publisher', 'plant'))
 #: Values a mutated field takes: wrong types, the edges of numbers, odd strings and containers.
 HOSTILE = (None, True, -1, 0, 1, 2**63, -2**64, 1e308, -1e308, math.nan, math.inf, -math.inf,
            '', 'x' * 5000, '../../../../etc/passwd', '1e3', [], {}, [1, 2, 3],

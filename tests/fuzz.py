@@ -478,16 +478,17 @@ def motion_plan(setup: EpisodeSetup, names: Sequence[str]) -> Plan:
         return round(seconds * NS)
 
     nav, ctc = Subscriber('nav_noise'), Subscriber('ctc_controller')
+    tf = Subscriber('state_publisher')
     guidance = Subscriber('guidance', grid_ns=grid(setup.guidance.period))
     sample = Subscriber('episode_monitor', grid_ns=grid(setup.monitor.period), judged=True)
     check = replace(sample, grid_ns=grid(setup.monitor.check_period))
     state = _with(joint_state, names)
     topics = (
-        FuzzTopic(T.JOINT_STATES, state, (nav, check)),
-        FuzzTopic(T.BASE_ODOM, odometry, (nav, sample)),
+        FuzzTopic(T.JOINT_STATES, state, (nav, check, tf)),
+        FuzzTopic(T.BASE_ODOM, odometry, (nav, sample, tf)),
         FuzzTopic(T.EE_POSE, pose, (sample,)),
-        FuzzTopic(T.TARGET_ODOM, odometry, (nav,)),
-        FuzzTopic(T.GRASP_POSE, pose, (nav, sample)),
+        FuzzTopic(T.TARGET_ODOM, odometry, (nav, tf)),
+        FuzzTopic(T.GRASP_POSE, pose, (nav, sample, tf)),
         FuzzTopic(T.NAV_JOINT_STATES, state, (guidance, ctc)),
         FuzzTopic(T.NAV_BASE_ODOM, odometry, (guidance, ctc)),
         FuzzTopic(T.NAV_TARGET_ODOM, odometry, (guidance,)),

@@ -43,7 +43,7 @@ PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (monitor section)'),
     Param('result_file', '', 'JSON file for the error series and verdict ("" = none)'),
     Param('watch_nodes', ['plant_sim', 'target_sim', 'nav_noise', 'guidance', 'ctc_controller',
-                          'recorder'],
+                          'state_publisher', 'recorder'],
           'nodes whose disappearance from the graph ends the episode as a failure (one that '
           'never came, the recorder of a run that records nothing, is never lost)'),
 )
