@@ -17,7 +17,8 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <!-- the bag libraries (mcap, mcap-ros2-support, rosbags, zstandard) are pip dependencies
+  <!-- the bag libraries (mcap, mcap-ros2-support, rosbags, zstandard) and foxglove-sdk (the
+       foxglove_bridge node) are pip dependencies
        pinned in the repository's requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>

@@ -25,6 +25,7 @@ setup(
         'console_scripts': [
             'recorder = episode_bags.recorder_node:main',
             'replay = episode_bags.replay_node:main',
+            'foxglove_bridge = episode_bags.foxglove_bridge_node:main',
         ],
         'spacegnc.commands': ['bag = episode_bags.commands:register'],
     },

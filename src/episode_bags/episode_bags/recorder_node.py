@@ -55,23 +55,24 @@ ARRAY_PARAMS = (
 
 
 class RecorderNode(GraphNode):
-    """Records discovered topics, raw, to one bag."""
+    """Records discovered topics, raw, to one bag (a subclass may give another sink:
+    :attr:`NAME`, :attr:`PARAMS` and :meth:`_open`)."""
+
+    NAME = 'recorder'
+    PARAMS = PARAMS
 
     def __init__(self, **kwargs) -> None:
-        super().__init__('recorder', **kwargs)
+        super().__init__(self.NAME, **kwargs)
         try:
-            params = declare(self, PARAMS)
+            params = declare(self, self.PARAMS)
         except ParameterException as exc:   # out of range: bad configuration, like the rest
             raise ValueError(str(exc)) from None
         params.update({name: self._declare_strings(name, default, text)
                        for name, default, text in ARRAY_PARAMS})
-        if not params['output']:
-            raise ValueError('output: the bag directory is required (-p output:=DIR)')
         topics = {self.resolve_topic_name(t) for t in params['topics']}
         self._wanted = topics | {CLOCK.name} if topics else None
         self._exclude = {self.resolve_topic_name(t) for t in params['exclude']} - {CLOCK.name}
-        self._writer = BagWriter(params['output'], chunk_size=params['chunk_size'],
-                                 compression=params['compression'])
+        self._writer = self._open(params)
         self._recording: dict[str, object] = {}
         self._skipped: set[str] = set()
         self.get_logger().info(
@@ -80,6 +81,13 @@ class RecorderNode(GraphNode):
         self._on_discovery()
         self.create_timer(DISCOVERY_PERIOD, self._on_discovery,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _open(self, params: dict) -> BagWriter:
+        """The sink the messages go to: a bag."""
+        if not params['output']:
+            raise ValueError('output: the bag directory is required (-p output:=DIR)')
+        return BagWriter(params['output'], chunk_size=params['chunk_size'],
+                         compression=params['compression'])
 
     def _declare_strings(self, name: str, default: tuple[str, ...], text: str) -> list[str]:
         descriptor = ParameterDescriptor(description=text, dynamic_typing=True)

@@ -108,10 +108,17 @@ def write_episode_file(setup: EpisodeSetup, run_dir: Path) -> Path:
 
 
 def launch_options(args: argparse.Namespace) -> dict:
-    """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id``, ``--record``
-    and ``--rt-priority`` (a free domain when none is given); a bad one is a ValueError."""
+    """The graph's keyword arguments from ``spacegnc launch``'s ``--domain-id``, ``--record``,
+    ``--rt-priority`` (a free domain when none is given) and ``--foxglove`` (the live bridge,
+    episode_bags' ``foxglove_bridge``, as one more node); a bad one is a ValueError."""
     options = {'record': Path(args.record).resolve() if args.record else None,
                'rt_priority': args.rt_priority}
+    port = getattr(args, 'foxglove', None)
+    if port is not None:
+        if not 0 < port < 65536:
+            raise ValueError(f'foxglove: a TCP port is 1..65535, got {port}')
+        options['extra_nodes'] = (('episode_bags', 'foxglove_bridge', (
+            '-p', f'port:={port}', '-p', 'use_sim_time:=true')),)
     if args.domain_id is not None:
         options['domain_id'] = check_domain_id(args.domain_id)
     return options

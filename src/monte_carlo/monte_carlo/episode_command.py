@@ -66,6 +66,9 @@ def register_launch(commands: argparse._SubParsersAction) -> None:
     launch.add_argument('--rt-priority', type=int, default=0, metavar='N',
                         help='run the nodes under SCHED_FIFO: the control loop at N (11-99), '
                         'the others at N - 10 (needs root or CAP_SYS_NICE; default 0: off)')
+    launch.add_argument('--foxglove', type=int, nargs='?', const=8765, metavar='PORT',
+                        help='stream every topic live to the Foxglove app over its WebSocket '
+                        'protocol on ws://127.0.0.1:PORT (default 8765)')
     launch.add_argument('--timeout', type=float, default=3600.0,
                         help='wall seconds before the episode is abandoned')
     launch.add_argument('--write-only', action='store_true',
