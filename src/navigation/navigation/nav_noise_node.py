@@ -27,6 +27,7 @@ from sensor_msgs.msg import JointState
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
+    check_stamp_order,
     joint_effort_arrays,
     joint_state_arrays,
     ns_from_stamp,
@@ -145,12 +146,7 @@ class NavNoiseNode(GraphNode):
         """Last check of a message: its stamp must be newer than the last accepted one."""
         ns = ns_from_stamp(stamp)
         last = self._last_ns.get(topic)
-        if last is not None and ns <= last:
-            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not newer than the '
-                                  f'last one, {last} ns')
-        if last is not None and ns > last + self._horizon_ns:
-            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
-                                  f'{self._horizon_ns / 1e9:g} s after the last one, {last} ns')
+        check_stamp_order(topic, ns, last, self._horizon_ns)
         if last is not None and topic not in self._period_checked:
             self._period_checked.add(topic)
             period_ns = round(self._periods[topic] * 1e9)

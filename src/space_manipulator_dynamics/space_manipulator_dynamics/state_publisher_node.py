@@ -29,6 +29,7 @@ from sensor_msgs.msg import JointState
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
+    check_stamp_order,
     joint_state_arrays,
     ns_from_stamp,
     odometry_arrays,
@@ -153,12 +154,7 @@ class StatePublisherNode(GraphNode):
         if ns < 0 or ns % self._dt_ns:
             raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is off the control grid '
                                   f'({self._dt_ns} ns)')
-        if last is not None and ns <= last:
-            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not newer than the '
-                                  f'last one, {last} ns')
-        if last is not None and ns > last + self._horizon_ns:
-            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
-                                  f'{self._horizon_ns / 1e9:g} s after the last one, {last} ns')
+        check_stamp_order(topic, ns, last, self._horizon_ns)
         self._last_ns[topic] = ns
         return ns
 

@@ -129,9 +129,9 @@ def test_visual_shapes_follow_the_links():
     visuals = ServicerVisuals(servicer)
     q = servicer.configuration((1.0, 0.0, 0.0), joints=Q_M0)
     shapes = {shape.name: shape for shape in visuals.shapes(q)}
-    assert len(shapes) == 8 and shapes['base_0'].kind == 'box'
-    np.testing.assert_allclose(shapes['base_0'].size, (1.6, 1.6, 1.6))
-    np.testing.assert_allclose(shapes['base_0'].placement.translation, (1.0, 0.0, 0.0))
+    assert len(shapes) == 8 and shapes['base_link_0'].kind == 'box'
+    np.testing.assert_allclose(shapes['base_link_0'].size, (1.6, 1.6, 1.6))
+    np.testing.assert_allclose(shapes['base_link_0'].placement.translation, (1.0, 0.0, 0.0))
     # The last link's cylinder ends at the ee: its centre is half its length behind it.
     ee = servicer.ee_placement(q)
     link7 = shapes['link7_0']

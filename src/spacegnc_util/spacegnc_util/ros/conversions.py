@@ -65,6 +65,20 @@ def seconds_from_ns(ns: int) -> float:
     return ns / NS
 
 
+def check_stamp_order(topic: str, ns: int, last_ns: int | None, horizon_ns: int) -> None:
+    """A state's stamp must be newer than the last taken on its topic (``last_ns``, None for
+    the first) and at most ``horizon_ns`` after it: a forged far-future stamp, once taken,
+    would make every real state after it look old."""
+    if last_ns is None:
+        return
+    if ns <= last_ns:
+        raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not newer than the '
+                              f'last one, {last_ns} ns')
+    if ns > last_ns + horizon_ns:
+        raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
+                              f'{horizon_ns / NS:g} s after the last one, {last_ns} ns')
+
+
 # --- poses ----------------------------------------------------------------------------------
 def pose_msg(placement: pin.SE3) -> Pose:
     msg = Pose()
