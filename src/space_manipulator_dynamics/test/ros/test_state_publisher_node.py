@@ -29,7 +29,12 @@ Q_M = np.deg2rad([0, 285, 0, 210, 0, 75, 0])
 
 
 @pytest.fixture
-def graph(tmp_path):
+def params():
+    return {}
+
+
+@pytest.fixture
+def graph(tmp_path, params):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     rclpy.init(domain_id=160 + os.getpid() % 50)
     episode = tmp_path / 'episode.yaml'
@@ -43,7 +48,7 @@ def graph(tmp_path):
     pubs = {topic.name: T.publisher(probe, topic)
             for topic in (T.JOINT_STATES, T.BASE_ODOM, T.TARGET_ODOM, T.GRASP_POSE)}
     node = StatePublisherNode(parameter_overrides=[
-        Parameter('episode_file', value=str(episode))])
+        Parameter(k, value=v) for k, v in {'episode_file': str(episode), **params}.items()])
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     executor.add_node(probe)
@@ -112,3 +117,25 @@ def test_bad_states_are_rejected_counted_and_never_drawn(graph):
     assert ns_from_stamp(got['tf'][0].transforms[0].header.stamp) == DT_NS
     send_tick(pubs, DT_NS)                                   # not newer: stamp
     assert spin(lambda: rejected(got, 'rejected.stamp') == 4)
+
+
+@pytest.mark.parametrize('params', [{'period': 0.02}])
+def test_a_period_publishes_every_nth_tick(graph):
+    pubs, got, spin = graph
+    for k in range(5):
+        send_tick(pubs, k * DT_NS)
+    assert spin(lambda: len(got['tf']) == 3)
+    assert [ns_from_stamp(m.transforms[0].header.stamp) for m in got['tf']] == [
+        0, 2 * DT_NS, 4 * DT_NS]
+
+
+def test_a_period_off_the_control_grid_is_refused(tmp_path):
+    rclpy.init(domain_id=160 + os.getpid() % 50)
+    try:
+        episode = tmp_path / 'episode.yaml'
+        episode.write_text(yaml.safe_dump({'plant': to_dict(PlantSetup(PlantConfig()))}))
+        with pytest.raises(ValueError, match='period: 0.015 s is not a multiple'):
+            StatePublisherNode(parameter_overrides=[
+                Parameter('episode_file', value=str(episode)), Parameter('period', value=0.015)])
+    finally:
+        rclpy.try_shutdown()
