@@ -24,5 +24,6 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': [
         'plant_sim = space_manipulator_dynamics.plant_sim_node:main',
+        'state_publisher = space_manipulator_dynamics.state_publisher_node:main',
     ]},
 )
