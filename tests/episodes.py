@@ -26,17 +26,41 @@ def in_process(scenario: MotionSyncScenario) -> EpisodeResult:
     return run_episode(episode_setup(scenario), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
 
 
+def differences(outcome: GraphResult, reference: EpisodeResult,
+                samples: int | None = None) -> list[str]:
+    """How the graph's episode differs from the in-process one: series to 1e-9, the same
+    verdict (``samples``: how many the series must have, the reference's by default)."""
+    result = outcome.result
+    if result is None:
+        return [f'no verdict: {outcome.cause}; '
+                + str({k: v[-2000:] for k, v in outcome.logs.items()})]
+    samples = len(reference.t) if samples is None else samples
+    if not len(result['t']) == len(reference.t) == samples:
+        return [f'{len(result["t"])} samples in the graph, {len(reference.t)} in process, '
+                f'{samples} wanted']
+    out = []
+    if np.abs(np.asarray(result['t']) - reference.t).max() > 1e-12:
+        out.append('the sample times differ')
+    for key in ('along', 'across', 'attitude'):
+        error = np.abs(np.asarray(result[key]) - getattr(reference, key)).max()
+        if not error <= 1e-9:
+            out.append(f'{key} differs by {error:.3g} (over 1e-9)')
+    verdict = reference.verdict
+    if not result['success'] == verdict.success is True:
+        out.append(f'success: graph {result["success"]}, in process {verdict.success}')
+    if result['cause'] != verdict.cause:
+        out.append(f'cause: graph {result["cause"]!r}, in process {verdict.cause!r}')
+    for key, value in (('first_entry', verdict.first_entry),
+                       ('longest_inside', verdict.longest_inside),
+                       ('min_singular_value', reference.min_singular_value)):
+        if result[key] != pytest.approx(value, abs=1e-9):
+            out.append(f'{key}: graph {result[key]}, in process {value}')
+    return out
+
+
 def assert_same_episode(outcome: GraphResult, reference: EpisodeResult, samples: int) -> None:
     """The graph's episode is the in-process one: series to 1e-9, the same verdict."""
-    result = outcome.result
-    assert result is not None, (outcome.cause, {k: v[-2000:] for k, v in outcome.logs.items()})
-    assert len(result['t']) == len(reference.t) == samples
-    np.testing.assert_allclose(result['t'], reference.t, atol=1e-12)
-    for key in ('along', 'across', 'attitude'):
-        np.testing.assert_allclose(result[key], getattr(reference, key), rtol=0, atol=1e-9)
-    verdict = reference.verdict
-    assert result['success'] == verdict.success is True
-    assert result['cause'] == verdict.cause
-    assert result['first_entry'] == pytest.approx(verdict.first_entry, abs=1e-9)
-    assert result['longest_inside'] == pytest.approx(verdict.longest_inside, abs=1e-9)
-    assert result['min_singular_value'] == pytest.approx(reference.min_singular_value, abs=1e-9)
+    assert outcome.result is not None, (outcome.cause,
+                                        {k: v[-2000:] for k, v in outcome.logs.items()})
+    problems = differences(outcome, reference, samples)
+    assert not problems, problems

@@ -11,14 +11,17 @@ Every child runs with a timeout and is killed in ``finally``.
 from __future__ import annotations
 
 import ast
+import contextlib
 import itertools
 import json
 import os
+import resource
+import shutil
 import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -129,10 +132,11 @@ class Processes:
     def __init__(self, env: dict[str, str], log_dir: Path) -> None:
         self.env, self.log_dir, self.children = env, log_dir, {}
 
-    def start(self, name: str, argv: list[str]) -> subprocess.Popen:
+    def start(self, name: str, argv: list[str], preexec=None) -> subprocess.Popen:
         log = (self.log_dir / f'{name}.log').open('w')
         child = subprocess.Popen(argv, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                 stdin=subprocess.DEVNULL, start_new_session=True)
+                                 stdin=subprocess.DEVNULL, start_new_session=True,
+                                 preexec_fn=preexec)
         log.close()
         self.children[name] = child
         return child
@@ -140,9 +144,9 @@ class Processes:
     def python(self, name: str, script: str, *args: object) -> subprocess.Popen:
         return self.start(name, [sys.executable, '-c', script, *map(str, args)])
 
-    def node(self, name: str, *ros_args: str) -> subprocess.Popen:
+    def node(self, name: str, *ros_args: str, preexec=None) -> subprocess.Popen:
         return self.start(name, [str(executable('episode_bags', name)), '--ros-args',
-                                 *ros_args])
+                                 *ros_args], preexec)
 
     def log(self, name: str) -> str:
         return (self.log_dir / f'{name}.log').read_text(errors='replace')
@@ -290,6 +294,62 @@ def test_sigkill_loses_only_the_chunk_in_progress(processes, tmp_path):
     assert repair(bag).message_count == len(decoded)
     with AnyReader([bag]) as reader:
         assert sum(c.msgcount for c in reader.connections) == len(decoded)
+
+
+@contextlib.contextmanager
+def small_disk(folder: Path, kind: str) -> Iterator[Callable[[], None] | None]:
+    """A disk of 128 KiB: a tmpfs mounted on ``folder`` (root; skipped elsewhere), or, for
+    ``file_size_limit``, RLIMIT_FSIZE on the recorder (its writes past 128 KiB fail with EFBIG,
+    SIGXFSZ ignored); yields the recorder's ``preexec_fn``."""
+    folder.mkdir()
+    if kind == 'file_size_limit':
+        def limit() -> None:
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (128 << 10, 128 << 10))
+        yield limit
+        return
+    mounted = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=128k', 'tmpfs', str(folder)],
+                             capture_output=True, text=True)
+    if mounted.returncode:
+        pytest.skip(f'cannot mount a tmpfs here: {mounted.stderr.strip()}')
+    try:
+        yield None
+    finally:
+        subprocess.run(['umount', '-l', str(folder)], capture_output=True)
+
+
+@pytest.mark.parametrize('kind', ['tmpfs', 'file_size_limit'])
+def test_a_full_disk_stops_the_recorder_with_one_line_and_every_chunk_reads(processes, tmp_path,
+                                                                           kind):
+    """Record onto a 128 KiB disk until it is full: the recorder exits 1 with one fatal line
+    naming the bag and the messages kept, the MCAP is cut back to its last complete chunk, and
+    every message of those chunks reads, in order, with episode_bags, mcap and (repaired on
+    another disk) rosbags. Before: the write's OSError escaped the callback, a traceback, and
+    the bag's close failed with a second one."""
+    with small_disk(tmp_path / 'disk', kind) as preexec:
+        bag = tmp_path / 'disk' / 'full'
+        processes.node('recorder', '-p', f'output:={bag}', '-p', 'chunk_size:=4096', '-p',
+                       'compression:=none', preexec=preexec)
+        processes.python('publisher', PUBLISHER, 1000, 0.005)
+        assert processes.wait('recorder', 60) == 1, processes.log('recorder')
+        log = processes.log('recorder')
+        fatal = [line for line in log.splitlines() if '[FATAL]' in line]
+        assert len(fatal) == 1 and 'Traceback' not in log, log
+        reason = 'No space left on device' if kind == 'tmpfs' else 'File too large'
+        assert f'{bag}: cannot write ({reason}): recording stopped; the ' in fatal[0]
+        kept = int(fatal[0].split('; the ')[1].split()[0])
+        summary = info(bag)
+        assert not summary.complete and summary.message_count == kept > 100
+        assert 'no footer' in summary.problem                 # cut at a record boundary
+        joints = [m for m in read_messages(bag) if m.topic == '/servicer/joint_states']
+        positions = [list(TS.deserialize_cdr(m.data, m.type).position) for m in joints]
+        assert positions == [[i, -i] for i in range(len(positions))]     # a prefix, in order
+        assert len(_mcap_decode_until_cut(bag / 'full_0.mcap')) == kept
+        copy = tmp_path / 'copy'
+        shutil.copytree(bag, copy)
+    assert repair(copy).message_count == kept
+    with AnyReader([copy]) as reader:
+        assert sum(c.msgcount for c in reader.connections) == kept
 
 
 def test_replay_at_rate_2_sends_the_same_messages_in_about_half_the_time(recorded, processes,

@@ -247,6 +247,43 @@ def test_no_worker_or_node_outlives_a_sigkilled_campaign(tmp_path, backend, proc
             process.kill()
 
 
+def test_a_worker_killed_mid_campaign_costs_only_its_run(tmp_path):
+    """SIGKILL one of two workers of a real ``spacegnc mc`` mid-run: the campaign goes on with
+    the other and a new one, redoes that run alone, writes every run once, exits 0 and leaves
+    no process (before: BrokenProcessPool stopped the campaign, exit 1, --resume needed)."""
+    out = tmp_path / 'out'
+    err = tmp_path / 'stderr.txt'
+    with err.open('w') as stream:
+        process = subprocess.Popen(
+            [sys.executable, '-m', 'spacegnc.cli', 'mc', 'motion_sync', '--runs', '6',
+             '--duration', '240', '--workers', '2', '--out', str(out)],
+            stdout=subprocess.DEVNULL, stderr=stream, start_new_session=True)
+    results = out / 'results.csv'
+    seen: set[int] = set()
+    try:
+        deadline = time.monotonic() + 120
+        while not results.is_file() or not read_rows(results):    # both workers warm
+            assert process.poll() is None and time.monotonic() < deadline, err.read_text()
+            time.sleep(0.05)
+        time.sleep(0.5)                                           # each in a run of ~3 s
+        children = _children().get(process.pid, [])
+        assert len(children) == 2, children
+        seen = _descendants(process.pid)
+        os.kill(children[0], signal.SIGKILL)
+        assert process.wait(timeout=180) == 0, err.read_text()[-3000:]
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+    log = err.read_text()
+    (line,) = [x for x in log.splitlines() if 'redoing' in x]
+    assert f'worker pid {children[0]} killed by SIGKILL during run(s) ' in line, log
+    rows = read_rows(results)
+    assert sorted(int(row['run']) for row in rows) == list(range(6))     # each once
+    assert not any(row['cause'] == 'error' for row in rows)
+    assert not {pid for pid in seen if _alive(pid)}
+
+
 def test_the_command_exits_2_naming_the_field(tmp_path, capsys):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('system: motion_sync\ndistributions:\n  omega_err_deg: {dist: normal, '

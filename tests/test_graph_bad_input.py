@@ -29,7 +29,6 @@ integrated, every node kept running), and each node's log has one ``rejecting`` 
 from __future__ import annotations
 
 import re
-import threading
 import time
 from collections import Counter, defaultdict
 from collections.abc import Callable
@@ -37,21 +36,17 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-import rclpy
-from diagnostic_msgs.msg import DiagnosticArray
 from episode_loop.core.pose_errors import Thresholds
-from episode_loop.graph import EpisodeGraph, fresh_domain_id
+from episode_loop.graph import EpisodeGraph
 from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
 from episodes import assert_same_episode, in_process, near_goal
 from geometry_msgs.msg import PoseStamped, WrenchStamped
+from hostile import EpisodeRun, GraphClient, quiet_domain_id
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
-from spacegnc_util.ros.conversions import NS, ns_from_stamp, stamp_from_ns
+from spacegnc_util.ros.conversions import NS, stamp_from_ns
 from spacegnc_util.ros.topics import Topic
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -180,59 +175,31 @@ CASES = tuple(Case(topic.name, build, kind, nodes) for topic, build, kinds, node
               for kind in kinds)
 
 
-class Injector:
+class Injector(GraphClient):
     """Publishes the bad messages and reads the rejection counts, on the graph's domain."""
 
     def __init__(self, domain_id: int, names: tuple[str, ...]) -> None:
+        super().__init__(domain_id, 'bad_input_injector')
         self._names = names
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('bad_input_injector', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.counts: dict[str, Counter[str]] = defaultdict(Counter)   # node -> key -> count
-        self.clock_ns = -1
         self.case: Case | None = None
         self.sent = 0
         self._last_sent_tick = -1
         self.publishers = {topic.name: T.publisher(self.node, topic)
                            for topic, _, _, _ in SUBSCRIBERS}
-        T.subscription(self.node, T.STATUS, self._on_status)
-        # The newest tick only: the plant parses efforts stamped with its current tick only.
-        newest = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
-                            history=HistoryPolicy.KEEP_LAST, depth=1)
-        self.node.create_subscription(T.CLOCK.type, T.CLOCK.name, self._on_clock, newest)
+        self.on_clock = self._at_tick
 
-    def _on_status(self, msg: DiagnosticArray) -> None:
-        for status in msg.status:
-            for item in status.values:
-                if item.key.startswith('rejected.'):
-                    counts = self.counts[status.name]
-                    counts[item.key] = max(counts[item.key], int(item.value))
-
-    def _on_clock(self, msg: Clock) -> None:
-        self.clock_ns = ns_from_stamp(msg.clock)
+    def _at_tick(self, clock_ns: int) -> None:
         case = self.case
-        if case is not None and case.at_tick and self.clock_ns != self._last_sent_tick:
+        if case is not None and case.at_tick and clock_ns != self._last_sent_tick:
             # Sent from the callback, at once: it must reach the plant before the tick's
             # efforts do, or it counts as a stamp rejection and goes again at a later tick.
-            self._last_sent_tick = self.clock_ns
-            self._publish(case, self.clock_ns)
+            self._last_sent_tick = clock_ns
+            self._publish(case, clock_ns)
 
     def _publish(self, case: Case, ns: int) -> None:
         self.publishers[case.topic].publish(case.build(case.kind, self.sent % SENDS, ns,
                                                        self._names))
         self.sent += 1
-
-    def count(self, node: str, kind: str) -> int:
-        return self.counts[node][f'rejected.{kind}']
-
-    def spin_until(self, condition: Callable[[], bool], deadline: float, what: str,
-                   ended: Callable[[], str]) -> None:
-        while not condition():
-            assert not ended(), f'the episode ended ({ended()}) before {what}'
-            assert time.monotonic() < deadline, f'timed out waiting for {what}'
-            self.executor.spin_once(timeout_sec=0.05)
 
     def inject(self, case: Case, deadline: float, ended: Callable[[], str]) -> None:
         """Send ``case`` (twice, or at ticks until twice in time) and wait for the counts."""
@@ -246,38 +213,9 @@ class Injector:
             self.spin_until(lambda: all(self.count(node, case.counted) >= count
                                         for node, count in wanted.items()),
                             deadline, f'{case.nodes} to reject {case.kind} on {case.topic} '
-                            f'({case.counted})', ended)
+                            f'({case.counted})', ended, step=0.05)
         finally:
             self.case = None
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-
-
-def quiet_domain_id(listen: float = 1.5, tries: int = 10) -> int:
-    """A fresh ROS_DOMAIN_ID on which no participant answers now.
-
-    Other graphs run beside this one on the same host (``fresh_domain_id`` draws at random): one
-    on the same domain mixes two episodes' messages (seen: another episode's stamps rejected by
-    guidance, a ``lost_node`` verdict at start).
-    """
-    for _ in range(tries):
-        domain_id = fresh_domain_id()
-        context = rclpy.Context()
-        rclpy.init(context=context, domain_id=domain_id)
-        node = rclpy.create_node('domain_probe', context=context)
-        try:
-            deadline = time.monotonic() + listen
-            while len(node.get_node_names()) <= 1 and time.monotonic() < deadline:
-                time.sleep(0.05)
-            if len(node.get_node_names()) <= 1:
-                return domain_id
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown(context=context)
-    pytest.fail(f'no quiet ROS_DOMAIN_ID in {tries} tries')
 
 
 @pytest.fixture
@@ -289,19 +227,7 @@ def scenario() -> MotionSyncScenario:
 def test_bad_input_is_rejected_counted_logged_once_and_changes_nothing(scenario, tmp_path):
     reference = in_process(scenario)
     graph = EpisodeGraph(episode_setup(scenario), tmp_path, domain_id=quiet_domain_id())
-    outcome = {}
-    runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=120.0)))
-
-    def ended() -> str:
-        """Why the episode is over ('' while it runs)."""
-        if runner.is_alive():
-            return ''
-        run = outcome.get('r')
-        if run is None:
-            return 'graph.run raised'
-        return run.cause or f'verdict: {run.result["cause"] or "success"}'
-
-    runner.start()
+    run = EpisodeRun(graph, timeout=120.0)
     injector = Injector(graph.domain_id, ServicerModel(scenario.servicer).joint_names)
     try:
         deadline = time.monotonic() + 90.0
@@ -309,17 +235,17 @@ def test_bad_input_is_rejected_counted_logged_once_and_changes_nothing(scenario,
             lambda: injector.clock_ns >= START_S * NS and all(
                 injector.publishers[case.topic].get_subscription_count() >= len(case.nodes)
                 for case in CASES),
-            deadline, 'the graph to get going and every subscriber to match', ended)
+            deadline, 'the graph to get going and every subscriber to match', run.ended)
         for case in CASES:
-            injector.inject(case, deadline, ended)
+            injector.inject(case, deadline, run.ended)
         counts = {node: dict(counts) for node, counts in injector.counts.items()}
     finally:
         injector.close()
-        runner.join(timeout=120.0)
-    assert not runner.is_alive()
+        outcome = run.join(timeout=120.0)
+    assert outcome is not None, 'the graph still runs'
 
     # (1) The same episode as without bad input: nothing bad integrated, no node lost.
-    assert_same_episode(outcome['r'], reference, samples=120)
+    assert_same_episode(outcome, reference, samples=120)
 
     # (2) Counted: every kind a node was sent, twice; nav_noise also by topic.
     kinds = defaultdict(set)

@@ -19,84 +19,46 @@ Each message is rejected and counted by the node it was meant for (``rejected.un
 from __future__ import annotations
 
 import re
-import threading
 import time
-from collections import Counter, defaultdict
-from collections.abc import Callable
 
 import numpy as np
 import pytest
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from episode_loop.core.pose_errors import Thresholds
 from episode_loop.graph import EpisodeGraph
 from episode_loop.tasks.motion_sync import Q_M0_DEG, MotionSyncScenario, episode_setup
 from episodes import assert_same_episode, in_process, near_goal
+from hostile import EpisodeRun, GraphClient, quiet_domain_id
 from rclpy.duration import Duration
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     NS,
     joint_state_msg,
-    ns_from_stamp,
     segment_msg,
     wrench_msg,
 )
-from test_graph_bad_input import quiet_domain_id
 
 START_S = 1.0                   # sim time before the attack: every node is past tick 0
 SETPOINT_NS = 300_000_000       # guidance's period
 TICK_NS = 10_000_000
 
 
-class Hostile:
+class Hostile(GraphClient):
     """A node on the graph's domain that is none of the graph's: it sends, and it reads the
     rejection counts."""
 
     def __init__(self, domain_id: int, names: tuple[str, ...]) -> None:
+        super().__init__(domain_id, 'hostile')
         self.names = names
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('hostile', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.counts: dict[str, Counter[str]] = defaultdict(Counter)
-        self.clock_ns = -1
-        self.on_clock: Callable[[int], None] | None = None
         self.sent = 0
         self.setpoint = T.publisher(self.node, T.SETPOINT)
         self.effort = T.publisher(self.node, T.JOINT_EFFORT)
         self.wrench = T.publisher(self.node, T.BASE_WRENCH)
         self.status = T.publisher(self.node, T.STATUS)
-        T.subscription(self.node, T.STATUS, self._on_status)
-        newest = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
-                            history=HistoryPolicy.KEEP_LAST, depth=1)
-        self.node.create_subscription(Clock, T.CLOCK.name, self._on_clock, newest)
-
-    def _on_status(self, msg: DiagnosticArray) -> None:
-        for status in msg.status:
-            for item in status.values:
-                if item.key.startswith(('rejected.', 'saturated.')):
-                    counts = self.counts[status.name]
-                    counts[item.key] = max(counts[item.key], int(item.value))
-
-    def _on_clock(self, msg: Clock) -> None:
-        self.clock_ns = ns_from_stamp(msg.clock)
-        if self.on_clock is not None:
-            self.on_clock(self.clock_ns)
 
     def untrusted(self, node: str) -> int:
-        return self.counts[node]['rejected.untrusted']
-
-    def spin_until(self, condition: Callable[[], bool], deadline: float, what: str,
-                   ended: Callable[[], str]) -> None:
-        while not condition():
-            assert not ended(), f'the episode ended ({ended()}) before {what}'
-            assert time.monotonic() < deadline, f'timed out waiting for {what}'
-            self.executor.spin_once(timeout_sec=0.01)
+        return self.count(node, 'untrusted')
 
     def setpoints(self, stamps: list[int], offset: float) -> None:
         """Valid set-points: the nominal arm pose + ``offset`` rad, at rest."""
@@ -105,11 +67,6 @@ class Hostile:
         for ns in stamps:
             self.setpoint.publish(segment_msg(ns, self.names, q, zero, zero))
         self.sent += len(stamps)
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
 
 
 # --- the attacks: each sends, then waits for its counts ------------------------------------
@@ -185,38 +142,27 @@ def scenario() -> MotionSyncScenario:
 def test_hostile_messages_are_rejected_counted_and_change_nothing(attack, scenario, tmp_path):
     reference = in_process(scenario)
     graph = EpisodeGraph(episode_setup(scenario), tmp_path, domain_id=quiet_domain_id())
-    outcome = {}
-    runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=300.0)))
-
-    def ended() -> str:
-        if runner.is_alive():
-            return ''
-        run = outcome.get('r')
-        if run is None:
-            return 'graph.run raised'
-        return run.cause or f'verdict: {run.result["cause"] or "success"}'
-
-    runner.start()
+    run = EpisodeRun(graph, timeout=120.0)
     hostile = Hostile(graph.domain_id, ServicerModel(scenario.servicer).joint_names)
     try:
-        deadline = time.monotonic() + 240.0
+        deadline = time.monotonic() + 90.0
         hostile.spin_until(
             lambda: hostile.clock_ns >= START_S * NS
             and hostile.setpoint.get_subscription_count() >= 1
             and hostile.effort.get_subscription_count() >= 1
             and hostile.status.get_subscription_count() >= 1,
-            deadline, 'the graph to get going', ended)
-        target = ATTACKS[attack](hostile, deadline, ended)
+            deadline, 'the graph to get going', run.ended)
+        target = ATTACKS[attack](hostile, deadline, run.ended)
         hostile.spin_until(lambda: hostile.untrusted(target) >= hostile.sent, deadline,
-                           f'{target} to count all {hostile.sent}', ended)
+                           f'{target} to count all {hostile.sent}', run.ended)
         counts = {node: dict(counts) for node, counts in hostile.counts.items()}
     finally:
         hostile.close()
-        runner.join(timeout=300.0)
-    assert not runner.is_alive()
+        outcome = run.join(timeout=120.0)
+    assert outcome is not None, 'the graph still runs'
     print(f'\n{attack}: sent {hostile.sent}, {target} rejected.untrusted '
           f'{counts[target]["rejected.untrusted"]}; counts {counts}')
     assert counts[target]['rejected.untrusted'] >= hostile.sent
-    assert_same_episode(outcome['r'], reference, samples=120)
+    assert_same_episode(outcome, reference, samples=120)
     log = (tmp_path / f'{target}.log').read_text(errors='replace')
     assert len(re.findall(r'rejecting \S+ messages \(untrusted\)', log)) == 1, log[-3000:]

@@ -1,7 +1,9 @@
 """The graph under SCHED_FIFO (``spacegnc launch --rt-priority``): the control loop at the
-priority, the other nodes ten below, and the lockstep episode unchanged."""
+priority, the other nodes ten below, each with a budget of CPU without sleeping, and the
+lockstep episode unchanged."""
 
 import os
+import resource
 import threading
 import time
 from pathlib import Path
@@ -31,7 +33,7 @@ def test_a_priority_out_of_range_is_refused_naming_it(tmp_path):
 def test_the_nodes_run_fifo_and_the_episode_is_the_in_process_one(tmp_path):
     scenario = near_goal()
     graph = EpisodeGraph(episode_setup(scenario), tmp_path, rt_priority=PRIORITY)
-    outcome, policies = {}, {}
+    outcome, policies, budgets = {}, {}, {}
     runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=300.0)))
     runner.start()
     deadline = time.monotonic() + 60.0
@@ -42,6 +44,7 @@ def test_the_nodes_run_fifo_and_the_episode_is_the_in_process_one(tmp_path):
                 if name not in policies and Path(program).name != 'chrt':
                     policies[name] = (os.sched_getscheduler(pid),
                                       os.sched_getparam(pid).sched_priority)
+                    budgets[name] = resource.prlimit(pid, resource.RLIMIT_RTTIME)
             except (OSError, ProcessLookupError):
                 pass
         time.sleep(0.05)
@@ -49,4 +52,6 @@ def test_the_nodes_run_fifo_and_the_episode_is_the_in_process_one(tmp_path):
     loop = {'plant_sim', 'nav_noise', 'ctc_controller'}
     assert policies == {name: (os.SCHED_FIFO, PRIORITY if name in loop else PRIORITY - 10)
                         for name in graph.pids}
+    # A node that stops sleeping gets SIGXCPU after 1 s of CPU (SIGKILL after 2 s).
+    assert budgets == {name: (1_000_000, 2_000_000) for name in graph.pids}
     assert_same_episode(outcome['r'], in_process(scenario), samples=150)

@@ -13,6 +13,7 @@
 
   <!-- spacegnc run: the workspace's executables (episode_loop.graph.executable) -->
   <exec_depend>episode_loop</exec_depend>
+  <exec_depend>spacegnc_util</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <!-- the packages whose entry points the tests load, and the bag the start-up test writes -->

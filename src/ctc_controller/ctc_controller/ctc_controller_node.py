@@ -35,7 +35,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_join import StampJoin
 from spacegnc_util.ros.trusted import TrustedInputs
 from trajectory_msgs.msg import JointTrajectory
@@ -74,7 +73,7 @@ class CtcControllerNode(GraphNode):
         self._next_ns = 0                         # the tick whose efforts come next
         self._join = StampJoin((*STATES, 'segment'))   # realtime: the states only
         self._segments: dict[int, JointSegment] = {}   # realtime: segments not started yet
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._effort = T.publisher(self, T.JOINT_EFFORT)
         self._wrench = T.publisher(self, T.BASE_WRENCH)
         T.subscription(self, T.NAV_JOINT_STATES, self._on_joints)

@@ -5,11 +5,20 @@ by the ``policy_file`` parameter; a policy acts with its mean action. Lockstep: 
 tick k (a multiple of the period) it waits for the navigation states of the servicer and the
 target stamped k, runs the guidance core on them and publishes
 the set-point segment starting at k on ``guidance/setpoint``.
+
+Hostile input (``RELIABILITY.md``): an input is parsed first (NaN/Inf, sizes, names are
+counted by kind), then its stamp: older than the next guidance tick, or more than ``horizon``
+after the newest input taken (or the next tick), is a ``stamp`` rejection. Without the horizon,
+four well-formed inputs stamped past the episode's end completed a tick there: guidance served
+it, and rejected every real tick after it as old. (Not from the next tick alone: a realtime
+guidance that falls behind must still take the real inputs, which are never more than a period
+after the newest.)
 """
 
 from __future__ import annotations
 
 from functools import partial
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -29,7 +38,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from spacegnc_util.ros.stamp_join import StampJoin
 from target_sim.core.setup import goal_twist
@@ -40,14 +48,17 @@ PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
     Param('policy_file', '', "act with this policy file instead of the episode file's "
           "guidance law ('ppo': the policy shipped with drl_guidance; '': keep it)"),
+    Param('horizon', 1.0, 'inputs stamped more than this many sim seconds after the next '
+          'guidance tick are rejected: nothing of the graph is that far ahead', 0.0, 100.0),
 )
 
 
 class GuidanceNode(GraphNode):
     """Runs one guidance law (the classical baseline, or a policy) on navigation states."""
 
-    def __init__(self) -> None:
-        super().__init__('guidance')
+    def __init__(self, **kwargs: Any) -> None:
+        """:param kwargs: passed to :class:`rclpy.node.Node` (tests: context, overrides)."""
+        super().__init__('guidance', **kwargs)
         params = declare(self, PARAMS)
         setup = load_section(params['episode_file'], 'guidance', GuidanceSetup)
         if params['policy_file']:
@@ -59,8 +70,10 @@ class GuidanceNode(GraphNode):
         self._rates = RateIntegrator(setup.arm_q0, setup.period)
         self._period_ns = round(setup.period * 1e9)
         self._next_ns = 0
+        self._horizon_ns = round(params['horizon'] * 1e9)
+        self._newest_ns = 0                       # the newest stamp of an input taken
         self._join = StampJoin(('joints', 'base', 'target', 'goal'))
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._setpoint = T.publisher(self, T.SETPOINT)
         for key, topic, parse in (
                 ('joints', T.NAV_JOINT_STATES,
@@ -79,13 +92,18 @@ class GuidanceNode(GraphNode):
         serve the tick once all four are in. Older incomplete ticks (lost in realtime) are
         dropped."""
         try:
+            value = parse(msg, topic)
             if ns < self._next_ns:
                 raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is older than the '
                                       f'next guidance tick {self._next_ns} ns')
-            value = parse(msg, topic)
+            newest = max(self._next_ns, self._newest_ns)
+            if ns > newest + self._horizon_ns:
+                raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
+                                      f'{self._horizon_ns / 1e9:g} s after {newest} ns')
         except MessageRejected as error:
             self._rejections.reject(topic, error)
             return
+        self._newest_ns = max(self._newest_ns, ns)
         if self._join.put(key, ns, value):   # a flood of future stamps: the farthest went
             self._rejections.reject(topic, MessageRejected(
                 'full', f'{topic}: {len(self._join)} guidance ticks wait already'))

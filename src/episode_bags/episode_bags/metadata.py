@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import yaml
+from spacegnc_util.core.dataclass_io import read_yaml
 
 from .summary import BagInfo
 
@@ -90,16 +91,20 @@ def write(directory: Path, info: BagInfo) -> None:
     """Write ``directory/metadata.yaml`` atomically: a reader, or a SIGKILL, never sees half."""
     target = directory / 'metadata.yaml'
     tmp = target.with_name('.metadata.yaml.tmp')
-    tmp.write_text(dump(info), encoding='utf-8')
+    try:
+        tmp.write_text(dump(info), encoding='utf-8')
+    except OSError:                 # a full disk: the last whole metadata.yaml stays
+        tmp.unlink(missing_ok=True)
+        raise
     os.replace(tmp, target)
 
 
 def read(directory: Path) -> dict[str, Any] | None:
     """``rosbag2_bagfile_information`` of ``directory/metadata.yaml``; ``None`` if there is no
     readable one (the bag's MCAP files are the truth; the metadata is a convenience)."""
-    try:
-        data = yaml.safe_load((directory / 'metadata.yaml').read_text(encoding='utf-8'))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+    try:       # bounded: deep nesting and alias bombs refused, like every YAML file read
+        data = read_yaml(directory / 'metadata.yaml', 'metadata.yaml')
+    except ValueError:
         return None
     if not isinstance(data, dict) or not isinstance(
             data.get('rosbag2_bagfile_information'), dict):

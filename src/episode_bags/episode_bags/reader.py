@@ -24,7 +24,6 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import IO, Any
 
-import yaml
 import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile, McapError
@@ -32,6 +31,7 @@ from mcap.opcode import Opcode
 from mcap.reader import SeekingReader
 from mcap.records import Channel, Chunk, ChunkIndex, Footer, Message, Schema, Statistics
 from mcap.stream_reader import MAGIC_SIZE, StreamReader, breakup_chunk
+from spacegnc_util.core.dataclass_io import parse_yaml
 
 from . import metadata
 from .summary import BagError, BagInfo, BagMessage, TopicInfo
@@ -349,8 +349,8 @@ def _merge(path: Path, scans: list[_Scan]) -> BagInfo:
 
 def _qos(text: str) -> tuple[dict[str, Any], ...]:
     try:
-        profiles = yaml.safe_load(text) if text else []
-    except yaml.YAMLError:
+        profiles = parse_yaml(text, 'offered_qos_profiles') if text else []
+    except ValueError:
         return ()
     return tuple(p for p in profiles if isinstance(p, dict)) if isinstance(profiles,
                                                                             list) else ()

@@ -10,7 +10,9 @@ transient local if they all are) with a history of 1000, so that nothing is drop
 On SIGINT or SIGTERM (rclpy's signal handling turns both into a shutdown of the context, and
 spinning ends) ``destroy_node`` writes the last chunk, the summary, the footer and
 ``metadata.yaml``, and logs what was written. A SIGKILL loses only the chunk in progress (see
-:mod:`episode_bags.writer`).
+:mod:`episode_bags.writer`). A write that fails (the disk full) ends the recorder with exit code
+1 and one fatal line naming the bag and how many messages its complete chunks hold, all of
+them readable.
 
 Parameters: ``output`` (required), ``topics``, ``exclude``, ``chunk_size``, ``compression``.
 """
@@ -18,6 +20,7 @@ Parameters: ``output`` (required), ``topics``, ``exclude``, ``chunk_size``, ``co
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NoReturn
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -31,6 +34,7 @@ from spacegnc_util.ros.topics import CLOCK
 
 from . import BagWriter
 from .ros import message_class, qos_to_dict, recording_qos
+from .summary import BagError
 from .writer import COMPRESSIONS, DEFAULT_CHUNK_SIZE
 
 DISCOVERY_PERIOD = 0.5  # s, wall clock: discovery goes on while simulated time is paused
@@ -113,9 +117,12 @@ class RecorderNode(GraphNode):
             self.get_logger().error(f'not recording {topic}: {exc}')
             self._skipped.add(topic)
             return
-        self._writer.add_topic(topic, type_name,
-                               offered_qos_profiles=[qos_to_dict(p.qos_profile)
-                                                     for p in publishers])
+        try:
+            self._writer.add_topic(topic, type_name,
+                                   offered_qos_profiles=[qos_to_dict(p.qos_profile)
+                                                         for p in publishers])
+        except BagError as exc:
+            self._stopped(exc)
         self._recording[topic] = self.create_subscription(
             msg_type, topic, self._on_message(topic), recording_qos(publishers), raw=True)
         self.get_logger().info(f'recording {topic} ({type_name})')
@@ -125,9 +132,17 @@ class RecorderNode(GraphNode):
         write, clock = self._writer.write, self.get_clock()
 
         def _on_message(data: bytes, info: dict) -> None:
-            write(topic, data, clock.now().nanoseconds, info['source_timestamp'])
+            try:
+                write(topic, data, clock.now().nanoseconds, info['source_timestamp'])
+            except BagError as exc:
+                self._stopped(exc)
 
         return _on_message
+
+    def _stopped(self, exc: BagError) -> NoReturn:
+        """The bag cannot be written any more (the disk is full): say so on one line, end."""
+        self.get_logger().fatal(str(exc))
+        raise SystemExit(1) from None
 
     @property
     def counts(self) -> dict[str, int]:
@@ -139,6 +154,8 @@ class RecorderNode(GraphNode):
 
         Idempotent; :meth:`destroy_node` calls it, so however spinning ends the bag is closed.
         """
+        if self._writer.failed:            # said once, when it failed
+            return ''
         summary = self._writer.close()
         counts = ', '.join(f'{t.name} {t.count}' for t in summary.topics)
         return (f'wrote {summary.path}: {summary.message_count} messages on '

@@ -11,6 +11,12 @@ and its message indexes go to the operating system in one unbuffered write as so
 is full, and ``metadata.yaml`` is rewritten (atomically) to count them. After a SIGKILL, every
 complete chunk can still be read (see :mod:`.reader`), and ``metadata.yaml`` counts at most what
 they hold. Only the chunk in progress is lost: at most ``chunk_size`` bytes of messages.
+
+A write that fails (the disk full, a file size limit) stops the bag for good: the MCAP is cut
+back to its last complete chunk, closed without a footer, and the :class:`BagError` raised says
+how many messages are safe in it; ``metadata.yaml`` counts them (or, if it could not be
+rewritten either, what an earlier chunk held). Every complete chunk stays readable, and
+``spacegnc bag repair`` makes it a closed bag where there is room.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from dataclasses import dataclass, replace
 from importlib.metadata import version
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, NoReturn
 
 from mcap.writer import CompressionType
 from mcap.writer import Writer as McapWriter
@@ -46,6 +52,11 @@ class _UnbufferedFile:
     def __init__(self, path: Path) -> None:
         self._file = io.FileIO(path, 'xb')
         self.position = 0
+
+    def truncate(self, size: int) -> None:
+        """Cut the file to ``size`` bytes (the end of its last complete chunk)."""
+        self._file.truncate(size)
+        self.position = size
 
     def write(self, data: bytes | bytearray | memoryview) -> int:
         view = memoryview(data)
@@ -105,6 +116,7 @@ class BagWriter:
             self._stream = _UnbufferedFile(self.file)
         except OSError as exc:
             raise BagError(f'{self.path}: cannot create the bag: {exc.strerror}') from None
+        self.failed = ''                  # why writing stopped ('' while it goes on)
         self._mcap = McapWriter(self._stream, chunk_size=chunk_size,
                                 compression=COMPRESSIONS[compression])
         self._mcap.start(profile='ros2', library=LIBRARY)
@@ -153,7 +165,10 @@ class BagWriter:
             'offered_qos_profiles': metadata.to_yaml(list(profiles)).strip() if profiles else '',
             'topic_type_hash': type_hash,
         }
-        channel_id = self._mcap.register_channel(topic, 'cdr', schema_id, channel_metadata)
+        try:
+            channel_id = self._mcap.register_channel(topic, 'cdr', schema_id, channel_metadata)
+        except OSError as exc:
+            self._fail(exc)
         self._topics[topic] = _Topic(topic, type_name, channel_id, profiles, type_hash,
                                      definition, definition_encoding)
         self._after_write()
@@ -171,8 +186,11 @@ class BagWriter:
             entry = self._topics[topic]
         except KeyError:
             raise BagError(f'{self.path}: topic {topic} was not added') from None
-        self._mcap.add_message(entry.channel_id, log_time_ns, data,
-                               log_time_ns if publish_time_ns is None else publish_time_ns)
+        try:
+            self._mcap.add_message(entry.channel_id, log_time_ns, data,
+                                   log_time_ns if publish_time_ns is None else publish_time_ns)
+        except OSError as exc:
+            self._fail(exc)
         entry.count += 1
         if self._start_ns is None or log_time_ns < self._start_ns:
             self._start_ns = log_time_ns
@@ -183,27 +201,38 @@ class BagWriter:
     def flush(self) -> None:
         """End the chunk in progress now (it is then on disk and counted in metadata.yaml)."""
         self._check_open()
-        self._mcap.flush()
+        try:
+            self._mcap.flush()
+        except OSError as exc:
+            self._fail(exc)
         self._after_write()
 
     def close(self) -> BagInfo:
         """Write the last chunk, the summary and footer, and the final ``metadata.yaml``.
 
-        Idempotent: a second call returns the same summary.
+        Idempotent: a second call returns the same summary (a failed bag's, complete chunks
+        only).
         """
         if self._closed:
             return self._final
-        self._mcap.flush()
-        self._after_write()
-        info = self.info()
-        self._mcap.add_metadata('rosbag2', {
-            'serialized_metadata': metadata.to_yaml(metadata.bagfile_information(info)),
-            'ROS_DISTRO': metadata.ROS_DISTRO})
-        self._mcap.finish()
+        try:
+            self._mcap.flush()
+            self._after_write()
+            info = self.info()
+            self._mcap.add_metadata('rosbag2', {
+                'serialized_metadata': metadata.to_yaml(metadata.bagfile_information(info)),
+                'ROS_DISTRO': metadata.ROS_DISTRO})
+            self._mcap.finish()
+        except OSError as exc:
+            self._fail(exc)
         self._stream.close()
         self._closed = True
         self._final = replace(info, complete=True)
-        metadata.write(self.path, self._final)
+        try:
+            metadata.write(self.path, self._final)
+        except OSError as exc:
+            raise BagError(f'{self.path}: closed, but metadata.yaml could not be rewritten '
+                           f'({exc.strerror or exc}); the MCAP file is complete') from None
         return self._final
 
     def abort(self) -> None:
@@ -235,7 +264,27 @@ class BagWriter:
 
     def _check_open(self) -> None:
         if self._closed:
-            raise BagError(f'{self.path}: the bag is closed')
+            raise BagError(self.failed or f'{self.path}: the bag is closed')
+
+    def _fail(self, exc: OSError) -> NoReturn:
+        """A write failed: cut the file back to its last complete chunk, close it, keep
+        ``metadata.yaml`` counting what is safe, and raise the one error that says so."""
+        if not self.failed:
+            self._closed = True
+            try:
+                self._stream.truncate(self._on_disk)
+            except OSError:
+                pass
+            self._stream.close()
+            self._final = self._summary(committed=True)
+            try:
+                metadata.write(self.path, self._final)
+            except OSError:
+                pass
+            self.failed = (f'{self.path}: cannot write ({exc.strerror or exc}): recording '
+                           f'stopped; the {self._final.message_count} messages of its complete '
+                           'chunks are on disk and readable')
+        raise BagError(self.failed) from None
 
     def _after_write(self) -> None:
         """A chunk reached the disk: what was written so far is now safe; say so on disk."""
@@ -263,4 +312,6 @@ class BagWriter:
         try:
             metadata.write(self.path, self._summary(committed))
         except OSError as exc:
+            if self._topics:          # recording: a full disk stops the bag, as for a chunk
+                self._fail(exc)
             raise BagError(f'{self.path}: cannot write metadata.yaml: {exc.strerror}') from None

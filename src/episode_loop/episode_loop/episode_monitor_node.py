@@ -32,7 +32,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from spacegnc_util.ros.stamp_join import StampJoin
 
@@ -43,8 +42,10 @@ from .tasks import get_task
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (monitor section)'),
     Param('result_file', '', 'JSON file for the error series and verdict ("" = none)'),
-    Param('watch_nodes', ['plant_sim', 'target_sim', 'nav_noise', 'guidance', 'ctc_controller'],
-          'nodes whose disappearance from the graph ends the episode as a failure'),
+    Param('watch_nodes', ['plant_sim', 'target_sim', 'nav_noise', 'guidance', 'ctc_controller',
+                          'recorder'],
+          'nodes whose disappearance from the graph ends the episode as a failure (one that '
+          'never came, the recorder of a run that records nothing, is never lost)'),
 )
 
 
@@ -69,7 +70,7 @@ class EpisodeMonitorNode(GraphNode):
         self._inside: list[bool] = []
         self._min_sv = math.inf
         self._verdict: Verdict | None = None
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._status = T.publisher(self, T.STATUS)
         for name in params['watch_nodes']:
             T.subscription(

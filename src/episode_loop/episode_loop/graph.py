@@ -10,11 +10,32 @@ flight-software or ros2_control deployment runs its control loop: the nodes on t
 critical path (``control_loop``) at that priority, the others ten below. A node then runs until
 it blocks instead of being time-sliced against the listeners off the loop, so on two cores the
 tick's chain of wake-ups no longer waits behind them (``benchmarks/graph_episode.py``). It needs
-the right to (root, CAP_SYS_NICE or an rtprio limit); without it the graph refuses to start.
+the right to (root, CAP_SYS_NICE or an rtprio limit); without it the graph refuses to start. A
+real-time node that stops sleeping (seen once here: plant_sim and nav_noise at 95 % of a core
+each before tick 0, in a fault-matrix trial among SIGKILLed graphs; cause not found) holds the
+cores and starves everything else, its launcher included; so each gets ``RLIMIT_RTTIME``: after
+:data:`RT_BUDGET_S` of CPU without sleeping the kernel sends it SIGXCPU (SIGKILL a second later),
+and the launcher names it. A node sleeps every tick, and its start-up (imports) passes in 0.5 s.
+Seen in the fault matrix: ``target_sim`` spinning once the plant, its clock, was killed; so a
+node that died of SIGXCPU is named only when no other died with it.
 
 Nodes die with their launcher: each is started asking the kernel for SIGKILL when the process
 that started it dies (``prctl(PR_SET_PDEATHSIG)``, Linux), so a launcher killed by SIGKILL (a
 ``spacegnc launch``, or a campaign worker) leaves no graph running on.
+
+A node that dies ends the episode: the launcher names it (:attr:`GraphResult.lost`, and the
+cause, even when the monitor's verdict, which names it too, came first) and stops the rest.
+What a killed node leaves in ``/dev/shm`` goes with it: Fast DDS gives each participant a
+segment (``fastrtps_<16 hex>``) and a lock file (``_el``) it holds while alive, and a process
+that dies by a signal leaves both behind (nothing else removes them). The launcher reads the
+lock files each node holds (``/proc/<pid>/fd``) while it runs and, once every node is stopped,
+removes those that no process holds any more: the participants' segments, and the port locks
+of its own domain's ports (only its graph uses them). It keeps the list in ``run_dir``
+(:data:`SHM_RECORD`) while the graph runs, so that when the launcher itself is killed (a
+campaign worker: its nodes die with it) whoever runs in that folder next removes what they
+left (:func:`remove_recorded_shm`). Port segments and their semaphores
+(``fastrtps_port<N>``, ``sem.fastrtps_port<N>_mutex``) are Fast DDS's own cache of a port: it
+keeps them after a clean exit too, and the next participant on that port takes them over.
 
 Domains. A ``ROS_DOMAIN_ID`` given is checked to be in 0..232: Fast DDS on one host maps domain
 ``d`` to the UDP ports ``7400 + 250 d`` (discovery multicast) up to ``7400 + 250 d + 249``
@@ -37,6 +58,7 @@ import fcntl
 import json
 import os
 import random
+import resource
 import signal
 import socket
 import subprocess
@@ -51,7 +73,13 @@ import yaml
 from spacegnc_util.core.dataclass_io import to_dict
 
 from episode_loop.core.episode_setup import EpisodeSetup
-from episode_loop.graph_nodes import EPISODE_GRAPH, NodeSpec, ParamValue, run_arguments
+from episode_loop.graph_nodes import (
+    EPISODE_GRAPH,
+    RESULT_FILE,
+    NodeSpec,
+    ParamValue,
+    run_arguments,
+)
 
 #: (package, executable) of the episode's nodes (the recorder aside), in start order.
 EPISODE_NODES = tuple((node.package, node.executable) for node in EPISODE_GRAPH
@@ -241,27 +269,135 @@ def fresh_domain_id() -> int:
 
 
 PR_SET_PDEATHSIG = 1
+#: CPU seconds a real-time node may run without sleeping before SIGXCPU (module docstring).
+RT_BUDGET_S = 1.0
 
 
-def _die_with_launcher(launcher: int) -> None:
-    """In a node process before it runs (``preexec_fn``): SIGKILL when the launcher dies."""
+def _die_with_launcher(launcher: int, realtime: bool = False) -> None:
+    """In a node process before it runs (``preexec_fn``): SIGKILL when the launcher dies; a
+    real-time node also gets its budget of CPU without sleeping (``RLIMIT_RTTIME``)."""
     if sys.platform.startswith('linux'):
         _LIBC.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
         if os.getppid() != launcher:      # the launcher died before the prctl
             os._exit(1)
+        if realtime:
+            budget = int(RT_BUDGET_S * 1e6)
+            resource.setrlimit(resource.RLIMIT_RTTIME, (budget, 2 * budget))
 
 
 _LIBC = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith('linux') else None
 
+#: Where Fast DDS keeps its shared-memory segments and their lock files (Linux).
+SHM_DIR = Path('/dev/shm')
+
+
+def shm_locks(pid: int) -> set[str]:
+    """The Fast DDS lock files in :data:`SHM_DIR` that process ``pid`` holds open: its
+    participant segment's (``fastrtps_<16 hex>_el``) and its ports' (``fastrtps_port<N>_el``)."""
+    names = set()
+    try:
+        fds = os.listdir(f'/proc/{pid}/fd')
+    except OSError:
+        return names
+    for fd in fds:
+        try:
+            target = os.readlink(f'/proc/{pid}/fd/{fd}')
+        except OSError:
+            continue
+        folder, _, name = target.rpartition('/')
+        if folder == str(SHM_DIR) and name.startswith('fastrtps_') and name.endswith(
+                ('_el', '_sl')):
+            names.add(name)
+    return names
+
+
+def shm_lock_held(name: str) -> bool | None:
+    """Whether some live process holds the lock file ``name`` (None: there is no such file)."""
+    try:
+        fd = os.open(SHM_DIR / name, os.O_RDWR)
+    except FileNotFoundError:
+        return None
+    except OSError:
+        return True                     # not ours to judge (another user's)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        return True
+    finally:
+        os.close(fd)
+    return False
+
+
+def shm_port(name: str) -> int | None:
+    """The port of a Fast DDS port file's name (``fastrtps_port7413_el``: 7413); None for a
+    participant segment's (``fastrtps_<16 hex>``)."""
+    port = name.removeprefix('fastrtps_port').removesuffix('_el').removesuffix('_sl')
+    return int(port) if port != name and port.isdigit() else None
+
+
+def remove_dead_shm(locks: set[str], ports: range | None) -> list[str]:
+    """Remove what the dead holders of ``locks`` left in :data:`SHM_DIR` (see the module
+    docstring): a participant segment and its lock; a port lock of ``ports`` (None: none).
+    Returns the names removed."""
+    removed = []
+    for name in sorted(locks):
+        port = shm_port(name)
+        if port is not None and (ports is None or port not in ports):
+            continue
+        if shm_lock_held(name) is not False:
+            continue
+        for victim in (name,) if port is not None else (name, name[:-3]):
+            try:
+                (SHM_DIR / victim).unlink()
+                removed.append(victim)
+            except FileNotFoundError:
+                pass
+    return removed
+
+
+#: The running graph's record of its nodes' shared-memory locks, in its ``run_dir``.
+SHM_RECORD = '.shm_locks'
+
+
+def remove_recorded_shm(run_dir: Path) -> list[str]:
+    """Remove what the nodes of a graph that ran in ``run_dir`` and was killed with its launcher
+    left in /dev/shm (their participant segments: :data:`SHM_RECORD`); the names removed."""
+    record = Path(run_dir) / SHM_RECORD
+    try:
+        locks = set(record.read_text().split())
+    except OSError:
+        return []
+    removed = remove_dead_shm(locks, None)
+    record.unlink(missing_ok=True)
+    return removed
+
+
+#: ``spacegnc launch``'s exit code when a node of the graph died (:attr:`GraphResult.lost`).
+LOST_NODE_EXIT = 3
+
 
 @dataclass
 class GraphResult:
-    """Outcome of one graph episode: the monitor's result, or why there is none."""
+    """Outcome of one graph episode: the monitor's result, or why there is none.
+
+    :param lost: the node whose process ended before the verdict ('' when none did); ``cause``
+        then names it, even when the monitor's verdict (``lost_node:<name>``) came as well.
+    :param shm_removed: what the killed nodes left in ``/dev/shm`` and the launcher removed.
+    """
 
     result: dict | None
     cause: str = ''
     logs: dict[str, str] = field(default_factory=dict)
     wall: float = 0.0
+    lost: str = ''
+    shm_removed: tuple[str, ...] = ()
+
+    @property
+    def exit_code(self) -> int:
+        """``spacegnc launch``'s: 0 success, 1 a failed verdict or no verdict, 3 a node lost."""
+        if self.lost:
+            return LOST_NODE_EXIT
+        return 0 if self.result is not None and self.result.get('success') else 1
 
 
 @dataclass
@@ -281,6 +417,8 @@ class EpisodeGraph:
     rt_priority: int = 0
     _processes: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
     _claim: IO[str] | None = field(default=None, init=False, repr=False)
+    _shm: dict[str, set[str]] = field(default_factory=dict, init=False, repr=False)
+    _lost: str = field(default='', init=False, repr=False)
 
     #: The node table this graph starts from.
     nodes: ClassVar[tuple[NodeSpec, ...]] = EPISODE_GRAPH
@@ -297,19 +435,34 @@ class EpisodeGraph:
 
     def run(self, timeout: float) -> GraphResult:
         """Run to the verdict (or ``timeout`` wall seconds); always stops every process."""
+        remove_recorded_shm(self.run_dir)       # a graph killed here with its launcher
         episode_file = write_episode_file(self.setup, self.run_dir)
         result_file = self.run_dir / 'result.json'
         result_file.unlink(missing_ok=True)
         start = time.monotonic()
+        picked = self._claim is not None
+        self._lost = ''
+        self._shm.clear()
+        cause = None
         try:
             for label, package, name, args in self.commands(episode_file, result_file):
                 self._start(package, name, args, label)
             cause = self._wait(result_file, start + timeout)
         finally:
-            self.stop()
+            self.stop(drain_first=cause == '')
+            locks = set().union(*self._shm.values())
+            removed = remove_dead_shm(locks, domain_ports(self.domain_id) if picked else None)
+            (self.run_dir / SHM_RECORD).unlink(missing_ok=True)
             self.release_domain()
         result = json.loads(result_file.read_text()) if result_file.is_file() else None
-        return GraphResult(result, cause, self._logs(), time.monotonic() - start)
+        return GraphResult(result, cause, self._logs(), time.monotonic() - start, self._lost,
+                           tuple(removed))
+
+    @property
+    def judges(self) -> set[str]:
+        """The nodes that write the result file (the monitor): none is left to name another."""
+        return {node.node_name for node in self.nodes
+                if any(value == RESULT_FILE for _, value in node.parameters)}
 
     def arguments(self, episode_file: Path, result_file: Path) -> dict[str, ParamValue]:
         """The run's values of the table's arguments (:data:`~.graph_nodes.ARGUMENTS`)."""
@@ -348,7 +501,8 @@ class EpisodeGraph:
         launcher = os.getpid()
         self._processes[label] = subprocess.Popen(
             command, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            start_new_session=True, preexec_fn=lambda: _die_with_launcher(launcher))
+            start_new_session=True,
+            preexec_fn=lambda: _die_with_launcher(launcher, bool(self.rt_priority)))
         log.close()
 
     def release_domain(self) -> None:
@@ -359,41 +513,52 @@ class EpisodeGraph:
             self._claim = None
 
     def _wait(self, result_file: Path, deadline: float) -> str:
+        scan = 0.0
         while time.monotonic() < deadline:
             if result_file.is_file():
                 return ''
-            for name, process in self._processes.items():
-                if process.poll() is not None:
-                    # The monitor notices a lost node within its watch period: give its
-                    # verdict (which names the node) time to reach the disk.
-                    settle = time.monotonic() + 10.0
-                    while time.monotonic() < settle and not result_file.is_file():
-                        time.sleep(0.05)
-                    if result_file.is_file():
-                        return ''
-                    return f'node {name} exited with code {process.returncode}'
+            if time.monotonic() >= scan:          # who holds which shared memory, each second
+                self._scan_shm()
+                scan = time.monotonic() + 1.0
+            dead = [(name, p) for name, p in self._processes.items() if p.poll() is not None]
+            if dead:
+                # Several at once: a real-time node that spun after another died (its clock)
+                # was starving this process, and its SIGXCPU (the budget) is the consequence.
+                name, process = min(dead, key=lambda d: d[1].returncode == -signal.SIGXCPU)
+                self._lost = name
+                # The monitor notices a lost node within its liveliness lease: give its
+                # verdict (which names the node) time to reach the disk.
+                settle = time.monotonic() + (0.0 if name in self.judges else 10.0)
+                while time.monotonic() < settle and not result_file.is_file():
+                    time.sleep(0.05)
+                return f'node {name} exited with code {process.returncode}'
             time.sleep(0.05)
         return 'timeout'
 
-    def stop(self, grace: float = 5.0) -> None:
+    def _scan_shm(self) -> None:
+        """Add the locks each node holds now; keep the list on disk when it grew."""
+        known = sum(map(len, self._shm.values()))
+        for name, process in self._processes.items():
+            self._shm.setdefault(name, set()).update(shm_locks(process.pid))
+        if sum(map(len, self._shm.values())) != known:
+            (self.run_dir / SHM_RECORD).write_text('\n'.join(sorted(
+                set().union(*self._shm.values()))) + '\n')
+
+    def stop(self, grace: float = 5.0, drain_first: bool = True) -> None:
         """SIGINT every process group, SIGKILL what is left after ``grace`` seconds.
 
-        A recorder is given time to drain what is still queued for it first: it is idle (under
-        5 % of a core for 0.5 s) once it has written everything the episode published.
+        A recorder is given time to drain what is still queued for it: it is idle (under 5 % of
+        a core for 0.5 s) once it has written everything the episode published. After the
+        verdict (``drain_first``) the graph is quiet and the recorder drains before the rest
+        stop; after a lost node or a timeout the rest may go on publishing (a plant in its safe
+        hold steps on), so they are stopped first, and the recorder drains what they sent.
         """
         recorder = self._processes.get('recorder')
         if recorder is not None and recorder.poll() is None:
+            if not drain_first:
+                _stop([p for name, p in self._processes.items() if name != 'recorder'], grace)
             _wait_idle(recorder.pid, timeout=60.0)
-        for process in self._processes.values():
-            if process.poll() is None:
-                _signal_group(process, signal.SIGINT)
-        deadline = time.monotonic() + grace
-        for process in self._processes.values():
-            try:
-                process.wait(timeout=max(0.0, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                _signal_group(process, signal.SIGKILL)
-                process.wait()
+        _stop(list(self._processes.values()), grace)
 
     @property
     def pids(self) -> dict[str, int]:
@@ -424,6 +589,20 @@ def _wait_idle(pid: int, timeout: float, window: float = 0.5, share: float = 0.0
         if after < 0 or after - before < share * window:
             return
         before = after
+
+
+def _stop(processes: list[subprocess.Popen], grace: float) -> None:
+    """SIGINT the groups of ``processes``, SIGKILL those left after ``grace`` seconds."""
+    for process in processes:
+        if process.poll() is None:
+            _signal_group(process, signal.SIGINT)
+    deadline = time.monotonic() + grace
+    for process in processes:
+        try:
+            process.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            _signal_group(process, signal.SIGKILL)
+            process.wait()
 
 
 def _signal_group(process: subprocess.Popen, signum: int) -> None:

@@ -182,11 +182,15 @@ def _run(store: ResultsStore, campaign: CampaignSpec, total: int,
          results: Iterable[list[dict]], progress: bool) -> None:
     """Append each finished batch's rows; the bar shows runs done, success so far and ETA."""
     successes = sum(row['success'] == 'True' for row in store.rows)
+    done = store.done()
     bar = tqdm(total=total, unit='run', file=sys.stderr, disable=not progress,
                dynamic_ncols=True, desc='campaign')
     with bar:
         for batch in results:
             for row in batch:
+                if int(row['run']) in done:      # never a second row for one run
+                    continue
+                done.add(int(row['run']))
                 seed = run_seed(campaign.seed, int(row['run']))
                 store.append({**row, 'seed': seed, **draw(campaign, seed)})
                 successes += bool(row['success'])

@@ -1,9 +1,11 @@
 """``spacegnc mc`` and ``spacegnc report``: Monte Carlo campaigns and their reports.
 
 ``mc`` exits 0 when every run it was asked for has a row, 1 when a run raised (its traceback is
-in the results and the report) or a worker died, 2 on bad input, 130 when interrupted (finished
-runs are kept: ``--resume`` continues). Its last line is the verdict with the Wilson interval.
-The runner and the report (the systems' dynamics, matplotlib) are imported when a handler runs.
+in the results and the report; a run whose workers kept dying counts so), 2 on bad input, 130
+when interrupted (finished runs are kept: ``--resume`` continues). A worker that dies costs its
+run alone: the run is redone on a new worker and the campaign goes on. Its last line is the
+verdict with the Wilson interval. The runner and the report (the systems' dynamics, matplotlib)
+are imported when a handler runs.
 """
 
 from __future__ import annotations
@@ -17,14 +19,17 @@ import yaml
 
 
 def _mc(args: argparse.Namespace) -> int:
+    from spacegnc_util.core.native_stderr import native_stderr_held
+
     from .campaign import Options, check_options, load_campaign, run_campaign
     from .core.results import read_rows
 
     values = dict(_assignment(text) for text in args.set)
     if args.duration is not None:
         values['duration'] = args.duration
-    campaign = load_campaign(args.scenario, seed=args.seed, guidance=args.guidance,
-                             values=values)
+    with native_stderr_held():      # urdfdom's lines on a bad servicer.urdf: into the error's
+        campaign = load_campaign(args.scenario, seed=args.seed, guidance=args.guidance,
+                                 values=values)
     runs = campaign.runs if args.runs is None else args.runs
     if args.only is None and runs < 1:
         raise ValueError(f'runs: need at least one run, got {runs}')

@@ -85,7 +85,8 @@ def episode(args: argparse.Namespace) -> int:
 
 
 def launch(args: argparse.Namespace) -> int:
-    """Run the episode as the ROS graph (or only write its file); exit 0 on success."""
+    """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
+    failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
     chosen = scenario(args)
     setup = episode_setup(chosen)
     out = Path(args.out)
@@ -98,7 +99,7 @@ def launch(args: argparse.Namespace) -> int:
     outcome = graph.run(timeout=args.timeout)
     if outcome.result is None:
         print(f'verdict: FAILURE (no verdict: {outcome.cause}); see the node logs in {out}')
-        return 1
+        return outcome.exit_code
     result = outcome.result
     simulated = simulated_time(result)
     early = '' if simulated >= chosen.duration - 1.0 / chosen.monitor_rate_hz - 1e-6 else (
@@ -108,9 +109,12 @@ def launch(args: argparse.Namespace) -> int:
     if result['success']:
         print(f'verdict: SUCCESS: inside {region(chosen.thresholds)} from '
               f'{result["first_entry"]:.1f} s, longest stay {result["longest_inside"]:.1f} s')
-        return 0
-    print(f'verdict: FAILURE ({result["cause"]}): longest stay {result["longest_inside"]:.1f} s')
-    return 1
+    else:
+        print(f'verdict: FAILURE ({result["cause"]}): longest stay '
+              f'{result["longest_inside"]:.1f} s')
+    if outcome.lost:
+        print(f'lost a node: {outcome.cause}; see the node logs in {out}')
+    return outcome.exit_code
 
 
 def simulated_time(result: dict) -> float:

@@ -11,6 +11,7 @@ they give the same row.
 from __future__ import annotations
 
 import math
+import shutil
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import fields, replace
 from pathlib import Path
@@ -21,7 +22,7 @@ import yaml
 from drl_guidance.core.selection import build_guidance, select_guidance
 from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
 from episode_loop.core.run import run_episode
-from episode_loop.graph import EpisodeGraph
+from episode_loop.graph import EpisodeGraph, remove_recorded_shm
 from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
 from spacegnc_util.core.validation import require
@@ -137,7 +138,7 @@ class MotionSyncSystem:
             scenario = scenario_of(spec)
             setup = run_setup(spec, scenario)
             if spec.run_dir:      # the resolved scenario: spacegnc episode/launch replay it
-                Path(spec.run_dir).mkdir(parents=True, exist_ok=True)
+                fresh_run_dir(Path(spec.run_dir))
                 (Path(spec.run_dir) / 'scenario.yaml').write_text(
                     yaml.safe_dump(to_dict(scenario), sort_keys=False))
             if spec.backend == 'ros':
@@ -150,6 +151,17 @@ class MotionSyncSystem:
                           'first_entry': v.first_entry, 'longest_inside': v.longest_inside,
                           'cause': v.cause, 'min_singular_value': episode.min_singular_value}
             yield _row(spec, scenario, result)
+
+
+def fresh_run_dir(run_dir: Path) -> None:
+    """An empty ``run_dir``: what an attempt that left no row wrote there (its worker killed,
+    or the campaign, before ``--resume``) goes, so that nothing of it is trusted or in the way
+    (a bag directory is never written over), and so do the shared-memory segments its graph's
+    nodes, killed with their worker, left in /dev/shm."""
+    if run_dir.exists():
+        remove_recorded_shm(run_dir)
+        shutil.rmtree(run_dir)
+    run_dir.mkdir(parents=True)
 
 
 def _graph_result(spec: RunSpec, setup: EpisodeSetup, scenario: MotionSyncScenario) -> dict:

@@ -8,6 +8,10 @@ heard of the two others (``docking/chaser_<i>/heard/chaser_<j>``, through its ow
 :class:`~.core.shield.Shield`) stamped like its inputs; the episode can turn filter and shield
 off. The actor is loaded once from ``actor_<agent>.pt`` of the episode's guidance folder. Bad
 inputs are rejected and counted; nothing is published for a step until all its inputs are good.
+A control step's input is parsed first (NaN/Inf, a quaternion not about z), then its stamp:
+older than the next step, or more than ``horizon`` after the newest input taken, is a
+``stamp`` rejection (well-formed inputs of a past step completed it again, and its action
+moved the heard filter; found by ``tests/fuzz.py``).
 """
 
 from __future__ import annotations
@@ -22,7 +26,6 @@ from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
-from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.stamp_join import StampJoin
 from spacegnc_util.ros.topics import publisher, subscription
 
@@ -41,6 +44,8 @@ from .ros.messages import command_msg, planar_arrays
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch docking'),
     Param('agent', 0, 'which chaser this node guides (0, 1, 2)', 0, N_AGENTS - 1),
+    Param('horizon', 10.0, 'inputs stamped more than this many sim seconds (a control period '
+          'at least) after the newest one taken are rejected', 0.0, 1000.0),
 )
 NS = 1_000_000_000
 
@@ -66,9 +71,11 @@ class DockingGuidanceNode(GraphNode):
         self._limits = torch.tensor((task.max_force, task.max_force, task.max_torque),
                                     dtype=torch.float64)
         self._period_ns = round(task.period * NS)
+        self._horizon_ns = max(round(params['horizon'] * NS), self._period_ns)
+        self._next_ns = self._newest_ns = 0
         self._steps = task.steps
         self._listen = HeardFilter(episode.comm, task) if episode.heard_filter else None
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._command = publisher(self, T.command(i))
         inputs = {'own': T.chaser_state(i), 'target': T.TARGET}
         inputs.update({f'heard_{j}': T.heard(i, j) for j in range(N_AGENTS) if j != i})
@@ -83,11 +90,17 @@ class DockingGuidanceNode(GraphNode):
             return                   # a sub-step state: guidance acts at control steps only
         try:
             values = planar_arrays(msg, topic)
+            if ns < self._next_ns or ns > max(self._next_ns, self._newest_ns) + self._horizon_ns:
+                raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is before the next '
+                                      f'step ({self._next_ns} ns) or past the horizon')
         except MessageRejected as exc:
             self._rejections.reject(topic, exc)
             return
+        self._newest_ns = max(self._newest_ns, ns)
         inputs = self._join.add(key, ns, values)
         if inputs is not None:
+            self._join.drop_before(ns)
+            self._next_ns = ns + self._period_ns
             self._act(ns, dict(zip(self._join.names, inputs, strict=True)))
 
     def _act(self, ns: int, inputs: dict[str, tuple]) -> None:

@@ -6,6 +6,11 @@ until the commands stamped ``k`` of all three chasers (``docking/chaser_<i>/comm
 arrived and integrates the period. NaN/Inf commands and stamps other than ``k`` are rejected,
 counted on ``episode/status`` and logged once per kind: the plant never integrates them. At the
 verdict it writes ``result_file`` (the in-process evaluation's row, as JSON) and publishes it.
+
+Hostile input (``RELIABILITY.md``): chaser ``i``'s command is taken from
+``docking_guidance_<i>`` only (:mod:`spacegnc_util.ros.trusted`; the rest is counted as
+``rejected.untrusted``). Before, a command from anyone stamped with the current step was
+integrated (clipped to the thrusters' limits), in place of the chaser's own or before it.
 """
 
 from __future__ import annotations
@@ -27,8 +32,8 @@ from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.recorder_gate import recorder_listens
-from spacegnc_util.ros.rejections import Rejections
-from spacegnc_util.ros.topics import publisher, subscription
+from spacegnc_util.ros.topics import publisher
+from spacegnc_util.ros.trusted import TrustedInputs
 
 from .core.config import N_AGENTS
 from .core.episode import DockingEpisode
@@ -69,11 +74,12 @@ class DockingPlantNode(GraphNode):
         self._states = [publisher(self, T.chaser_state(i)) for i in range(N_AGENTS)]
         self._target = publisher(self, T.TARGET)
         self._clock_pub = publisher(self, T.CLOCK)
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._commands: dict[int, torch.Tensor] = {}
         self._command_topics = [T.command(i) for i in range(N_AGENTS)]
+        trusted = TrustedInputs(self, self._rejections)
         for i, topic in enumerate(self._command_topics):
-            subscription(self, topic, lambda msg, i=i: self._on_command(i, msg))
+            trusted.subscription(topic, lambda msg, i=i: self._on_command(i, msg))
         self._start_timer = self.create_timer(0.2, self._on_start)
 
     def _on_start(self) -> None:

@@ -63,13 +63,15 @@ def launch(args: argparse.Namespace) -> int:
     outcome = graph.run(timeout=args.timeout)
     if outcome.result is None:
         print(f'verdict: FAILURE (no verdict: {outcome.cause}); see the node logs in {out}')
-        return 1
+        return outcome.exit_code
     row = outcome.result
     fuel = ', '.join(f'{row[f"fuel_{i}"]:.3f}' for i in range(N_AGENTS))
     print(f'{outcome.wall:.1f} s wall; min inter-agent distance {row["min_distance"]:.3f} m; '
           f'fuel {fuel} N s; rejected {row["rejected"] or "none"}')
     if row['success']:
         print(f'verdict: SUCCESS: all docked at {row["dock_time"]:.1f} s')
-        return 0
-    print(f'verdict: FAILURE ({row["cause"]})')
-    return 1
+    else:
+        print(f'verdict: FAILURE ({row["cause"]})')
+    if outcome.lost:
+        print(f'lost a node: {outcome.cause}; see the node logs in {out}')
+    return outcome.exit_code

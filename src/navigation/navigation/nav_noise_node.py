@@ -3,19 +3,23 @@
 
 Exactly one output per accepted input, with the input's stamp and frame ids, so lockstep
 consumers match ticks by stamp; a delayed measurement is the value of an earlier tick carried
-under the current stamp. NaN/Inf, wrong sizes, other joint names and stamps not newer than the
-last on their topic are rejected: nothing is published for them, each kind is logged once and
-the counts go out on ``episode/status``.
+under the current stamp. NaN/Inf, wrong sizes, other joint names, and stamps not newer than the
+last on their topic or more than ``horizon`` after it are rejected: nothing is published for
+them, each kind is logged once and the counts go out on ``episode/status`` (by kind and by
+topic, at most every 0.1 s: :mod:`spacegnc_util.ros.rejections`).
+
+Hostile input (``RELIABILITY.md``): the state topics are not gated, and a well-formed state
+stamped far ahead (past the episode's end, 2^31 s) was taken: every real one after it was
+"not newer" and the graph stalled. Nothing of the graph is ever more than one period ahead of
+the last state on a topic, so ``horizon`` (1 s) bounds how far a stamp may jump.
 """
 
 from __future__ import annotations
 
-from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose, PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rclpy.publisher import Publisher
@@ -42,11 +46,12 @@ PARAMS = (
     Param('config_file', '', 'YAML of NavNoiseConfig (measurement models and input periods); '
           'empty: perfect navigation'),
     Param('seed', 0, 'seed of the measurement noise (np.random.SeedSequence)', 0, 2 ** 62),
+    Param('horizon', 1.0, 'a stamp more than this many sim seconds after the last accepted on '
+          'its topic is rejected (the plant and the target send every tick)', 0.0, 100.0),
 )
 
 JOINTS, BASE = T.JOINT_STATES.name, T.BASE_ODOM.name
 TARGET, GOAL = T.TARGET_ODOM.name, T.GRASP_POSE.name
-KINDS = ('nan', 'size', 'names', 'stamp')     # the kinds of MessageRejected
 Measure = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
@@ -71,12 +76,10 @@ class NavNoiseNode(GraphNode):
                                       self._noise.base.twist_variance)
         self._target_cov = _covariances(self._noise.target.pose_variance,
                                         self._noise.target.twist_variance)
+        self._horizon_ns = round(params['horizon'] * 1e9)
         self._names: list[str] | None = None       # fixed by the first accepted joint_states
         self._last_ns: dict[str, int] = {}
         self._period_checked: set[str] = set()
-        self._rejected: Counter[tuple[str, str]] = Counter()
-        self._logged: set[str] = set()
-        self._status = T.publisher(self, T.STATUS)
         self._joints_out = T.publisher(self, T.NAV_JOINT_STATES)
         self._base_out = T.publisher(self, T.NAV_BASE_ODOM)
         self._target_out = T.publisher(self, T.NAV_TARGET_ODOM)
@@ -145,6 +148,9 @@ class NavNoiseNode(GraphNode):
         if last is not None and ns <= last:
             raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is not newer than the '
                                   f'last one, {last} ns')
+        if last is not None and ns > last + self._horizon_ns:
+            raise MessageRejected('stamp', f'{topic}: stamp {ns} ns is more than '
+                                  f'{self._horizon_ns / 1e9:g} s after the last one, {last} ns')
         if last is not None and topic not in self._period_checked:
             self._period_checked.add(topic)
             period_ns = round(self._periods[topic] * 1e9)
@@ -155,26 +161,7 @@ class NavNoiseNode(GraphNode):
         self._last_ns[topic] = ns
 
     def _reject(self, topic: str, error: MessageRejected) -> None:
-        if error.kind not in self._logged:
-            self._logged.add(error.kind)
-            self.get_logger().warning(f'rejecting {topic} message ({error.kind}): {error} '
-                                      '(logged once per kind; counts on episode/status)')
-        self._rejected[topic, error.kind] += 1
-        self._publish_status()
-
-    def _publish_status(self) -> None:
-        status = DiagnosticStatus(level=DiagnosticStatus.WARN, name=self.get_name(),
-                                  message='rejected input messages', hardware_id='spacegnc')
-        totals = Counter()
-        for (_, kind), count in self._rejected.items():
-            totals[kind] += count
-        status.values = [KeyValue(key=f'rejected.{kind}', value=str(totals[kind]))
-                         for kind in sorted(set(KINDS) | set(totals))]
-        status.values += [KeyValue(key=f'rejected.{topic}.{kind}', value=str(count))
-                          for (topic, kind), count in sorted(self._rejected.items())]
-        array = DiagnosticArray(status=[status])
-        array.header.stamp = self.get_clock().now().to_msg()
-        self._status.publish(array)
+        self.rejections.reject(topic, error)
 
 
 def _first_names(names: Sequence[str]) -> list[str]:

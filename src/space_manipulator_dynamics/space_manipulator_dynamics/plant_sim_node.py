@@ -49,7 +49,6 @@ from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.recorder_gate import recorder_listens
-from spacegnc_util.ros.rejections import Rejections
 from spacegnc_util.ros.trusted import TrustedInputs
 
 from .core.plant import PlantSetup
@@ -80,8 +79,9 @@ PARAMS = (
           'one, and lockstep nodes go by message stamps', 0.0, 10.0),
     Param('marker_period', 0.1, 'sim seconds between two servicer/markers scenes (0: none)',
           0.0, 100.0),
-    Param('stats_file', '', 'JSON file for state-to-effort latencies and deadline misses, '
-          'written at shutdown ("" = none)'),
+    Param('stats_file', '', 'JSON file for state-to-effort latencies, deadline misses and the '
+          'safe hold (its tick, and the last tick an effort came for), written at shutdown '
+          '("" = none)'),
 )
 
 
@@ -103,6 +103,21 @@ def base_limits(episode_file: str) -> np.ndarray | None:
                              f' expected a positive number, got {value!r}')
         limits += [float(value)] * 3
     return np.array(limits)
+
+
+def _sim_seconds(text: str) -> float:
+    """The monitor's ``t``: ``nan`` if it is no finite number, ``stamp`` if it is no sim time
+    (negative, or past the 2^31 s a stamp holds: 1e300 s overflowed to an integer of ns and
+    killed the plant; found by ``tests/fuzz.py``)."""
+    try:
+        seconds = float(text)
+    except ValueError:
+        seconds = math.nan
+    if not math.isfinite(seconds):
+        raise MessageRejected('nan', f'{T.STATUS.name}: t of the monitor is {text[:40]!r}')
+    if not 0 <= seconds < 2 ** 31:
+        raise MessageRejected('stamp', f'{T.STATUS.name}: t of the monitor is {seconds:g} s')
+    return seconds
 
 
 def _is_monitors(msg: DiagnosticArray) -> bool:
@@ -131,13 +146,15 @@ class PlantSimNode(GraphNode):
         self._wrench: np.ndarray | None = None
         self._joint_tick = self._wrench_tick = -1
         self._hold = False
+        self._hold_tick: int | None = None          # the tick the safe hold began
+        self._last_effort_tick = -1                 # the newest tick a joint effort was for
         self._halted = False
         self._started = False
         self._published_at: dict[int, float] = {}
         self._tick_time = 0.0                       # wall time the current tick went out
         self._latencies: list[float] = []
         self._missed: list[int] = []               # realtime: ticks whose effort was late
-        self._rejections = Rejections(self)
+        self._rejections = self.rejections
         self._joint_limits = self._plant.servicer.effort_limits
         self._base_limits = base_limits(params['episode_file'])
         trusted = TrustedInputs(self, self._rejections)
@@ -204,12 +221,9 @@ class PlantSimNode(GraphNode):
             judged = next((v.value for v in status.values if v.key == 't'), None)
             if judged is not None:
                 try:
-                    seconds = float(judged)
-                    if not math.isfinite(seconds):
-                        raise ValueError
-                except ValueError:
-                    self._rejections.reject(T.STATUS.name, MessageRejected(
-                        'nan', f'{T.STATUS.name}: t of the monitor is {judged!r}'))
+                    seconds = _sim_seconds(judged)
+                except MessageRejected as error:
+                    self._rejections.reject(T.STATUS.name, error)
                     continue
                 self._monitor_ns = max(self._monitor_ns, round(seconds * 1e9))
                 if not self._realtime:
@@ -226,6 +240,7 @@ class PlantSimNode(GraphNode):
         self._joint = self._saturate(T.JOINT_EFFORT.name, 'joint_torque', joint,
                                      self._joint_limits)
         self._joint_tick = tick
+        self._last_effort_tick = max(self._last_effort_tick, tick)
         self._watchdog.fed(tick)
         sent = self._published_at.pop(tick, None)
         if sent is not None:
@@ -307,6 +322,7 @@ class PlantSimNode(GraphNode):
     def _enter_safe_hold(self, reason: str) -> None:
         """Brakes on every arm joint, base wrench zero, and say so."""
         self._hold = True
+        self._hold_tick = self._tick
         for joint in range(1, len(self._names) + 1):
             self._plant.lock_joint(joint)
         message = f'safe hold at t = {self._now_ns / 1e9:.2f} s: controller lost ({reason})'
@@ -367,7 +383,8 @@ class PlantSimNode(GraphNode):
             Path(self._stats_file).write_text(json.dumps({
                 'ticks': self._tick, 'latencies_s': self._latencies,
                 'deadline_misses': len(self._missed), 'missed_ticks': self._missed,
-                'safe_hold': self._hold}))
+                'safe_hold': self._hold, 'safe_hold_tick': self._hold_tick,
+                'last_effort_tick': self._last_effort_tick}))
         super().destroy_node()
 
 

@@ -8,7 +8,9 @@ and ``spacegnc bag info`` start without torch, Pinocchio or matplotlib. Work tha
 needs only when it is chosen (``spacegnc train`` loading its trainers) goes to
 :meth:`CommandParser.defer`.
 
-Exit codes: 0 success, 1 failed episode, 2 bad input (the message names the field).
+Exit codes: 0 success, 1 failed episode, 2 bad input (one line that names the field, or the
+file: a path that cannot be used, a disk that is full), 3 a node of the graph died (``launch``:
+the line names it).
 """
 
 from __future__ import annotations
@@ -61,8 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.handler(args)
-    except ValueError as exc:        # configuration errors name their field
-        print(f'spacegnc: error: {exc}', file=sys.stderr)
+    except (ValueError, OSError) as exc:   # configuration errors name their field, or the file
+        from spacegnc_util.core.dataclass_io import error_line
+
+        print(f'spacegnc: error: {error_line(exc)}', file=sys.stderr)
         return 2
 
 

@@ -39,6 +39,7 @@ from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
+from spacegnc_util.core.dataclass_io import check_expansion
 from torch import nn
 
 from .observation import OBSERVATION_LAYOUT, OBSERVATION_SIZE, build_observation
@@ -153,6 +154,9 @@ def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     if 'digest' not in meta:
         raise ValueError(f'{where}: meta.digest is missing (a file from before policy files '
                          'carried their digest, or not written by save_policy)')
+    # A pickle keeps shared objects shared: a few bytes can hold lists nested 10^9 values deep,
+    # which the digest's JSON would write out in full. Metadata is a few dozen values.
+    check_expansion(meta, f'{where}: meta', limit=100_000)
     try:
         digest = policy_digest(meta, state)
     except Exception as exc:    # metadata that is not plain data, a tensor of no byte view
@@ -164,7 +168,10 @@ def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     for key in ('observation_size', 'action_size', 'hidden', 'activation', 'max_joint_rate'):
         if key not in meta:
             raise ValueError(f'{where}: meta.{key} is missing')
-    _check_meta(where, meta)
+    try:
+        _check_meta(where, meta)
+    except (TypeError, RuntimeError) as exc:    # a list where a name goes, a tensor of many
+        raise ValueError(f'{where}: meta holds a value of the wrong kind ({exc})') from None
     hidden = [int(h) for h in meta['hidden']]
     expected = _actor_shapes(int(meta['observation_size']), int(meta['action_size']), hidden)
     shapes = {key: tuple(value.shape) for key, value in state.items()}

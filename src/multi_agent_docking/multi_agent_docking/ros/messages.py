@@ -40,11 +40,13 @@ def planar_msg(ns: int, position: ArrayLike, velocity: ArrayLike, theta: float =
 
 
 def planar_arrays(msg: Odometry, field: str) -> tuple[Vector, Vector, float, float]:
-    """``(position (2,), velocity (2,), theta, rate)``; NaN/Inf or a non-unit quaternion is
-    a :class:`MessageRejected`."""
+    """``(position (2,), velocity (2,), theta, rate)``; NaN/Inf anywhere (the fields it does
+    not read, the covariances, too) or a non-unit quaternion is a :class:`MessageRejected`."""
     p, o, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
     values = np.array((p.x, p.y, tw.linear.x, tw.linear.y, o.z, o.w, tw.angular.z))
-    if not np.isfinite(values).all():
+    unread = (p.z, o.x, o.y, tw.linear.z, tw.angular.x, tw.angular.y, *msg.pose.covariance,
+              *msg.twist.covariance)
+    if not (np.isfinite(values).all() and np.isfinite(unread).all()):
         raise MessageRejected('nan', f'{field}: contains NaN or Inf')
     if abs(math.hypot(o.z, o.w) - 1.0) > 1e-6 or o.x or o.y:
         raise MessageRejected('size', f'{field}: orientation is not a unit yaw quaternion')

@@ -1,6 +1,7 @@
 """The docking graph with real processes on loopback DDS, its own ROS_DOMAIN_ID: the episode
-equals the in-process evaluation of its seed while bad commands are rejected and counted, and
-the recorder writes every topic to MCAP."""
+equals the in-process evaluation of its seed while bad commands from another node are rejected
+and counted (untrusted: only chaser i's guidance commands it), and the recorder writes every
+topic to MCAP."""
 
 import math
 import random
@@ -55,7 +56,7 @@ def test_graph_episode_equals_in_process_with_bad_commands_rejected(tmp_path):
     assert outcome.result is not None, (outcome.cause, outcome.logs)
     row = outcome.result
     rejected = row.pop('rejected')
-    assert rejected.get('nan', 0) >= 1 and rejected.get('stamp', 0) >= 1
+    assert rejected.get('untrusted', 0) >= 2 and set(rejected) == {'untrusted'}
     (expected,) = evaluate(LqrController(episode.task), [SEED], episode.task, episode.comm)
     assert {k: row[k] for k in ('seed', 'success', 'cause', 'inter_collision')} == {
         k: expected[k] for k in ('seed', 'success', 'cause', 'inter_collision')}

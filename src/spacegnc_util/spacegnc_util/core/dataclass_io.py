@@ -30,19 +30,106 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
+#: The largest YAML file read, bytes (an episode file is ~10 KiB).
+MAX_YAML_BYTES = 16 << 20
+#: The most values a YAML document may hold once its aliases are followed: far above any
+#: spacegnc file (an episode file holds ~2 000), far below an alias bomb's 10^9.
+MAX_YAML_VALUES = 1_000_000
+
+
 def read_yaml(path: str | Path, field: str) -> Any:
     """The YAML document in ``path`` (``None`` for an empty file).
+
+    Hostile files are refused before they cost much: not a regular file (a device or a FIFO
+    would be read forever), over :data:`MAX_YAML_BYTES`, not UTF-8, nested deeper than the
+    parser recurses, an alias bomb or a document that holds itself (:func:`parse_yaml`).
 
     :raises ValueError: ``'<field>: cannot read <path>: <reason>'`` for a missing or unreadable
         file or invalid YAML; ``field`` is the setting the path came from.
     """
     file = Path(path)
+    where = f'{field}: cannot read {file}'
     try:
-        return yaml.safe_load(file.read_text())
+        if not file.is_file():
+            raise ValueError(f'{where}: ' + ('not a regular file' if file.exists()
+                                             else 'no such file'))
+        with file.open('rb') as stream:
+            raw = stream.read(MAX_YAML_BYTES + 1)
     except OSError as exc:
-        raise ValueError(f'{field}: cannot read {file}: {exc.strerror or exc}') from None
+        raise ValueError(f'{where}: {exc.strerror or exc}') from None
+    if len(raw) > MAX_YAML_BYTES:
+        raise ValueError(f'{where}: larger than {MAX_YAML_BYTES >> 20} MiB')
+    try:
+        text = raw.decode()
+    except UnicodeDecodeError as exc:
+        raise ValueError(f'{where}: not UTF-8 text (byte {exc.start})') from None
+    return parse_yaml(text, where)
+
+
+def parse_yaml(text: str, where: str) -> Any:
+    """The YAML document ``text``; a ValueError ``'<where>: <reason>'`` for invalid YAML, one
+    nested too deep to parse, or one whose aliases expand past :data:`MAX_YAML_VALUES` values
+    or make it hold itself (every reader of it would walk forever)."""
+    try:
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise ValueError(f'{field}: cannot read {file}: {exc}') from None
+        raise ValueError(f'{where}: {yaml_reason(exc)}') from None
+    except RecursionError:
+        raise ValueError(f'{where}: nested too deeply') from None
+    check_expansion(data, where)
+    return data
+
+
+def error_line(exc: BaseException) -> str:
+    """A configuration error as one line: the message of a ValueError (it names the field), the
+    file and the reason of an OSError (a path that cannot be used: too long, a loop, no right)."""
+    if isinstance(exc, OSError) and exc.filename is not None:
+        text = f'{exc.filename}: {exc.strerror or exc}'
+    else:
+        text = str(exc) or type(exc).__name__
+    return ' '.join(text.split())
+
+
+def yaml_reason(exc: yaml.YAMLError) -> str:
+    """PyYAML's error on one line: what it was doing, what it found, where (its own text spans
+    several lines, with the offending one quoted)."""
+    if isinstance(exc, yaml.MarkedYAMLError):
+        mark = exc.problem_mark or exc.context_mark
+        parts = [part for part in (exc.context, exc.problem) if part]
+        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
+        return ': '.join(parts) + where
+    return ' '.join(str(exc).split())
+
+
+def check_expansion(data: Any, where: str, limit: int = MAX_YAML_VALUES) -> None:
+    """A ValueError ``'<where>: ...'`` when ``data`` (nested dicts, lists, tuples, as YAML or a
+    weights-only pickle builds them: shared parts are one object) holds more than ``limit``
+    values with each shared part counted every time it appears (what any walk of it, a JSON
+    dump, a digest, visits), or holds itself; counted without walking a part twice."""
+    sizes: dict[int, int] = {}
+    open_: set[int] = set()
+    stack: list[tuple[Any, bool]] = [(data, False)]
+    while stack:
+        node, closing = stack.pop()
+        if not isinstance(node, (dict, list, tuple)):
+            continue
+        children = list(node.values()) if isinstance(node, dict) else node
+        if closing:
+            open_.discard(id(node))
+            sizes[id(node)] = 1 + sum(sizes.get(id(c), 1) for c in children)
+            if sizes[id(node)] > limit:
+                raise ValueError(f'{where}: its shared parts (YAML aliases) expand to more '
+                                 f'than {limit} values (an alias bomb?)')
+            continue
+        if id(node) in sizes:
+            continue
+        open_.add(id(node))
+        stack.append((node, True))
+        for child in children:
+            if isinstance(child, (dict, list, tuple)):
+                if id(child) in open_:
+                    raise ValueError(f'{where}: an alias makes it hold itself')
+                stack.append((child, False))
 
 
 def load_yaml(cls: type[T], path: str | Path, field: str) -> T:
@@ -68,7 +155,7 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
             raise ValueError(f'{path}: expected a mapping, got {type(value).__name__}')
         hints = typing.get_type_hints(tp)
         fields = {f.name: f for f in dataclasses.fields(tp) if f.init}
-        unknown = sorted(set(value) - set(fields))
+        unknown = sorted(set(value) - set(fields), key=str)     # keys of any type
         if unknown:
             raise ValueError(f'{path}.{unknown[0]}: unknown key (expected one of '
                              f'{", ".join(sorted(fields))})')
@@ -78,6 +165,11 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
             return tp(**kwargs)
         except ValueError as exc:      # __post_init__ names the field; add where it sits
             raise ValueError(f'{path}: {exc}') from None
+        except ArithmeticError as exc:     # a number so large that a check overflows
+            extreme = [name for name, item in kwargs.items()
+                       if isinstance(item, float) and not abs(item) < 1e12]
+            where = f'{path}.{extreme[0]}: {kwargs[extreme[0]]!r}' if extreme else path
+            raise ValueError(f'{where}: out of range ({exc})') from None
     if origin in (typing.Union, types.UnionType):
         options = typing.get_args(tp)
         if value is None and type(None) in options:

@@ -2,7 +2,11 @@
 
 Every ``*_from_msg`` validates what it reads and raises :class:`MessageRejected` with a ``kind``
 (``nan``, ``size``, ``names``, ``stamp``), so a node can count rejections per kind and log each
-kind once, and nothing malformed reaches a core.
+kind once, and nothing malformed reaches a core. A message is judged whole: a NaN in a field the
+node does not use (a covariance, the efforts of a state) rejects it too, and an array it does
+not use must be empty or of the joints' size. (A message taken for its stamp is kept until its
+tick: one taken for the parts a node reads could complete a tick for another node that reads
+the rest; found by ``tests/fuzz.py``.)
 
 Time: stamps are integer nanoseconds of sim time (``tick k`` at ``k * dt_ns``), so lockstep
 nodes match inputs to ticks exactly, with no float round-off.
@@ -42,6 +46,12 @@ def _finite(field: str, values: ArrayLike, size: int | None = None) -> Vector:
     return array
 
 
+def _unused(field: str, values: ArrayLike, size: int) -> None:
+    """An array the node does not read: empty, or ``size`` finite values."""
+    if len(values):
+        _finite(field, values, size)
+
+
 # --- time ---------------------------------------------------------------------------------
 def stamp_from_ns(ns: int) -> Time:
     return Time(sec=int(ns // NS), nanosec=int(ns % NS))
@@ -69,7 +79,8 @@ def xyzquat_from_pose(msg: Pose, field: str = 'pose') -> Vector:
     """(7,) ``[x, y, z, qx, qy, qz, qw]``, quaternion renormalised (rejects a zero one)."""
     p, o = msg.position, msg.orientation
     values = _finite(field, (p.x, p.y, p.z, o.x, o.y, o.z, o.w))
-    norm = float(np.linalg.norm(values[3:]))
+    with np.errstate(over='ignore'):        # 1e300 components: norm inf, rejected, no warning
+        norm = float(np.linalg.norm(values[3:]))
     if not 0.5 < norm < 1.5:
         raise MessageRejected('nan', f'{field}: quaternion norm {norm:.3g} is not ~1')
     if abs(norm - 1.0) > 1e-12:      # leave an already unit quaternion bit-exact
@@ -114,7 +125,10 @@ def odometry_arrays(msg: Odometry, field: str = 'odom') -> tuple[Vector, Vector]
     tw = msg.twist.twist
     twist = _finite(f'{field}.twist', (tw.linear.x, tw.linear.y, tw.linear.z,
                                        tw.angular.x, tw.angular.y, tw.angular.z))
-    return xyzquat_from_pose(msg.pose.pose, f'{field}.pose'), twist
+    pose = xyzquat_from_pose(msg.pose.pose, f'{field}.pose')
+    _finite(f'{field}.pose.covariance', msg.pose.covariance)
+    _finite(f'{field}.twist.covariance', msg.twist.covariance)
+    return pose, twist
 
 
 # --- joints -------------------------------------------------------------------------------
@@ -130,30 +144,45 @@ def joint_state_msg(ns: int, names: Sequence[str], positions: ArrayLike,
     return msg
 
 
+def _few(items: Sequence[str], most: int = 5, width: int = 40) -> str:
+    """At most ``most`` of ``items``, each cut to ``width`` characters: the error is logged,
+    and a message can hold 10 000 names of any length."""
+    shown = [item if len(item) <= width else item[:width] + '...' for item in items[:most]]
+    return str(shown) if len(items) <= most else f'{shown} and {len(items) - most} more'
+
+
 def _order(msg_names: Sequence[str], names: Sequence[str], field: str) -> list[int]:
     if list(msg_names) == list(names):
         return list(range(len(names)))
     unknown = sorted(set(msg_names) - set(names))
     missing = sorted(set(names) - set(msg_names))
     if unknown or missing or len(msg_names) != len(names):
-        raise MessageRejected('names', f'{field}: unknown joints {unknown}, missing {missing}')
+        raise MessageRejected('names', f'{field}: {len(msg_names)} names, unknown joints '
+                              f'{_few(unknown)}, missing {_few(missing)}')
     return [list(msg_names).index(name) for name in names]
 
 
 def joint_state_arrays(msg: JointState, names: Sequence[str],
                        field: str = 'joint_states') -> tuple[Vector, Vector]:
-    """``(q, qd)`` ordered as ``names``; rejects unknown or missing joints and NaN."""
+    """``(q, qd)`` ordered as ``names``; rejects unknown or missing joints and NaN (the
+    effort, not read, empty or of the joints' size)."""
     n = len(names)
     order = _order(msg.name, names, field)
     q = _finite(f'{field}.position', msg.position, n)[order]
     qd = _finite(f'{field}.velocity', msg.velocity, n)[order]
+    _unused(f'{field}.effort', msg.effort, n)
     return q, qd
 
 
 def joint_effort_arrays(msg: JointState, names: Sequence[str],
                         field: str = 'joint_effort') -> Vector:
+    """The efforts ordered as ``names`` (position and velocity, not read, empty or of the
+    joints' size)."""
     order = _order(msg.name, names, field)
-    return _finite(f'{field}.effort', msg.effort, len(names))[order]
+    effort = _finite(f'{field}.effort', msg.effort, len(names))[order]
+    _unused(f'{field}.position', msg.position, len(names))
+    _unused(f'{field}.velocity', msg.velocity, len(names))
+    return effort
 
 
 # --- base wrench --------------------------------------------------------------------------
@@ -194,7 +223,9 @@ def segment_arrays(msg: JointTrajectory, names: Sequence[str],
     order = _order(msg.joint_names, names, field)
     point = msg.points[0]
     n = len(names)
-    return (ns_from_stamp(msg.header.stamp),
-            _finite(f'{field}.positions', point.positions, n)[order],
-            _finite(f'{field}.velocities', point.velocities, n)[order],
-            _finite(f'{field}.accelerations', point.accelerations, n)[order])
+    segment = (ns_from_stamp(msg.header.stamp),
+               _finite(f'{field}.positions', point.positions, n)[order],
+               _finite(f'{field}.velocities', point.velocities, n)[order],
+               _finite(f'{field}.accelerations', point.accelerations, n)[order])
+    _unused(f'{field}.effort', point.effort, n)
+    return segment

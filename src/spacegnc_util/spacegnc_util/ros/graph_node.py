@@ -11,14 +11,32 @@ default ones to warn about.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.subscription import Subscription
+from rclpy.time_source import TimeSource
+from rosgraph_msgs.msg import Clock
+
+from .conversions import NS, MessageRejected, ns_from_stamp
+from .rejections import Rejections
+
+#: The first instant rclpy's ``Time.to_msg`` cannot write: its ``sec`` is an int32.
+TIME_LIMIT_NS = 2 ** 31 * NS
 
 
 class GraphNode(Node):
     """A ``Node`` whose endpoints carry only the event handlers they are given."""
+
+    @property
+    def rejections(self) -> Rejections:
+        """The node's counts of rejected (and saturated) inputs, on ``episode/status``."""
+        rejections = getattr(self, '_graph_rejections', None)
+        if rejections is None:
+            rejections = self._graph_rejections = Rejections(self)
+        return rejections
 
     def create_publisher(self, *args, event_callbacks: PublisherEventCallbacks | None = None,
                          **kwargs) -> Publisher:
@@ -29,4 +47,17 @@ class GraphNode(Node):
                             event_callbacks: SubscriptionEventCallbacks | None = None,
                             **kwargs) -> Subscription:
         quiet = event_callbacks or SubscriptionEventCallbacks(use_default_callbacks=False)
+        if len(args) > 2 and isinstance(getattr(args[2], '__self__', None), TimeSource):
+            args = (*args[:2], self._held_clock(args[2]), *args[3:])
         return super().create_subscription(*args, event_callbacks=quiet, **kwargs)
+
+    def _held_clock(self, take: Callable[[Clock], None]) -> Callable[[Clock], None]:
+        """The time source's ``take``, given only the clocks rclpy can hold."""
+        def on_clock(msg: Clock) -> None:
+            ns = ns_from_stamp(msg.clock)
+            if msg.clock.sec < 0 or ns >= TIME_LIMIT_NS:
+                self.rejections.reject('/clock', MessageRejected(
+                    'stamp', f'/clock: {ns} ns is not a time rclpy holds (0 to 2^31 s)'))
+                return
+            take(msg)
+        return on_clock

@@ -1,7 +1,9 @@
 """The one ``main()`` of every spacegnc node: init, build, spin, shut down (Jazzy idiom).
 
-A node whose configuration is bad (episode file, parameters) logs one fatal line naming the
-field and exits with code 2, never a traceback. Once built, the node's start-up objects (the
+A node whose configuration is bad (episode file, parameters, a path in them that cannot be
+used) logs one fatal line naming the field or the file and exits with code 2, never a traceback;
+what native libraries print about it meanwhile (urdfdom's ``Error:`` lines) is folded into that
+line (:mod:`spacegnc_util.core.native_stderr`). Once built, the node's start-up objects (the
 imported libraries: torch, Pinocchio, numpy) are frozen out of the garbage collector, so that a
 full collection in the middle of an episode scans only what the episode made, not the imports'
 objects (measured here: 10 ms for a node's 40 000, 50 ms for 180 000 once torch is loaded, i.e.
@@ -18,28 +20,58 @@ import gc
 from collections.abc import Callable
 
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.publisher import Publisher
+from std_msgs.msg import Empty
 
+from ..core.dataclass_io import error_line
+from ..core.native_stderr import native_stderr_held
 from .topics import alive, publisher
+
+
+def announce_alive(node: Node, name: str) -> Publisher:
+    """``episode/alive/<name>``, whose liveliness lets the monitor tell which node was lost.
+
+    Its liveliness is automatic (asserted by DDS, whatever the node's executor does), but DDS
+    asserts it first only 2/3 of the lease (3.3 s) after the publisher appears: a node killed
+    before that was never alive to its watcher, so never lost. Writing asserts it at once, so
+    the publisher sends one empty message to each watcher as it is matched.
+    """
+    box: list[Publisher] = []
+
+    def on_matched(info: object) -> None:
+        if getattr(info, 'current_count_change', 0) > 0 and box:
+            box[0].publish(Empty())
+
+    box.append(publisher(node, alive(name),
+                         event_callbacks=PublisherEventCallbacks(matched=on_matched)))
+    return box[0]
 
 
 def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     try:
-        node = factory()
-    except ValueError as exc:
-        rclpy.logging.get_logger(name).fatal(str(exc))
+        with native_stderr_held():          # urdfdom's lines for a bad URDF: into the one
+            node = factory()
+    except (ValueError, OSError) as exc:
+        rclpy.logging.get_logger(name).fatal(error_line(exc))
         rclpy.try_shutdown()
         raise SystemExit(2) from None
-    # Liveliness only (nothing is published): lets the monitor tell which node was lost.
-    publisher(node, alive(name))
+    announce_alive(node, name)
     gc.collect()
     gc.freeze()
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RCLError:
+        # SIGINT shuts the context down while a callback may still publish on it ("context is
+        # invalid"): that is the end asked for, not a failure; any other RCLError is one.
+        if rclpy.ok():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

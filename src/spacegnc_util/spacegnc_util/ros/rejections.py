@@ -1,4 +1,5 @@
-"""Counting rejected messages: one warning per kind, counts published on ``episode/status``.
+"""Counting rejected messages: one warning per kind, counts published on ``episode/status``
+(``rejected.<kind>``, and by topic, ``rejected.<topic>.<kind>``).
 
 Also the inputs a node took but clipped to a limit (``saturated.<kind>``: the plant's efforts at
 the actuator limits). The counts go out at once on the first rejection, then at most every
@@ -28,6 +29,7 @@ class Rejections:
     def __init__(self, node: Node, period: float = PUBLISH_PERIOD) -> None:
         self._node = node
         self.counts: Counter[str] = Counter()
+        self.by_topic: Counter[tuple[str, str]] = Counter()     # (topic, kind) -> count
         self.saturations: Counter[str] = Counter()
         self._status = publisher(node, STATUS)
         self._period = period
@@ -41,6 +43,7 @@ class Rejections:
                 f'rejecting {topic} messages ({error.kind}): {error} '
                 '(logged once per kind; counts on episode/status)')
         self.counts[error.kind] += 1
+        self.by_topic[topic, error.kind] += 1
         self._publish_soon()
 
     def saturate(self, topic: str, kind: str, detail: str) -> None:
@@ -72,6 +75,8 @@ class Rejections:
                                   hardware_id='spacegnc')
         status.values = [KeyValue(key=f'rejected.{kind}', value=str(count))
                          for kind, count in sorted(self.counts.items())]
+        status.values += [KeyValue(key=f'rejected.{topic}.{kind}', value=str(count))
+                          for (topic, kind), count in sorted(self.by_topic.items())]
         status.values += [KeyValue(key=f'saturated.{kind}', value=str(count))
                           for kind, count in sorted(self.saturations.items())]
         array = DiagnosticArray(status=[status])

@@ -80,7 +80,8 @@ STATUS = Topic('episode/status', DiagnosticArray, EPISODE_QOS, EVERY_NODE)
 
 
 def alive(node: str) -> Topic:
-    """``episode/alive/<node>``: nothing is sent on it; its liveliness is the node's."""
+    """``episode/alive/<node>``: its liveliness is the node's (one empty message goes to each
+    subscriber as it is matched, which asserts it at once: ``node_main.announce_alive``)."""
     return Topic(f'episode/alive/{node}', Empty, ALIVE_QOS, node)
 
 

@@ -219,13 +219,15 @@ class TrustedInputs:
 
     def subscription(self, topic: Topic, callback: Callable[[Any], None], *,
                      publisher: str = '', claims: Callable[[Any], bool] | None = None,
-                     raw: bool = False) -> Subscription:
+                     raw: bool = False, count: bool = True) -> Subscription:
         """Subscribe ``callback`` to ``topic``, with the messages of ``publisher`` (default:
         the contract's) only.
 
         :param claims: for a topic every node publishes on (``episode/status``): whether a
             message says it comes from ``publisher``; a refused message that does not is none
             of this node's business and is dropped uncounted (it is then deserialised).
+        :param count: False: every refused message is dropped uncounted and unread (a reader
+            that wants one node's messages of a topic others publish on too, as a test's).
         """
         expected = publisher or topic.publisher
         if expected == EVERY_NODE:
@@ -240,7 +242,7 @@ class TrustedInputs:
             why = check.why_not(gid)
             if not why:
                 return True
-            if claims is None or claims(deserialize_message(data, topic.type)):
+            if count and (claims is None or claims(deserialize_message(data, topic.type))):
                 self._reject(topic.name, gid, why)
             return False
 

@@ -92,6 +92,30 @@ def test_untrusted_messages_are_never_deserialised(ros, monkeypatch):
     assert not got and not deserialised
 
 
+def test_a_reader_of_one_node_drops_the_others_uncounted_and_unread(ros, monkeypatch):
+    """``count=False``: a reader of one node's status (a test's) among everyone's."""
+    node, spin = ros
+    reader = node('reader')
+    rejections, got, deserialised = FakeRejections(), [], []
+
+    def counting(data, msg_type):
+        deserialised.append(msg_type)
+        return deserialize_message(data, msg_type)
+
+    monkeypatch.setattr(trusted_module, 'deserialize_message', counting)
+    sub = TrustedInputs(reader, rejections).subscription(
+        T.STATUS, got.append, publisher='nav_noise', count=False)
+    nav, other = T.publisher(node('nav_noise'), T.STATUS), T.publisher(node('x'), T.STATUS)
+    assert spin(lambda: sub.get_publisher_count() == 2)
+    for _ in range(20):
+        other.publish(DiagnosticArray(status=[DiagnosticStatus(name='nav_noise')]))
+    nav.publish(DiagnosticArray(status=[DiagnosticStatus(name='nav_noise', message='real')]))
+    assert spin(lambda: len(got) == 1)
+    spin(lambda: False, timeout=0.3)
+    assert [m.status[0].message for m in got] == ['real']
+    assert not rejections.counts and len(deserialised) == 1         # only the one taken
+
+
 def test_a_second_node_of_the_trusted_name_is_not_trusted(ros):
     """Node names are not authenticated: a publisher trusted first stays trusted; a node that
     takes the same name later is refused (the name is no longer unique)."""
