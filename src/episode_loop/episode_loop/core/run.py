@@ -6,7 +6,7 @@ No ROS: this is what training, campaigns and the ROS graph's parity test compare
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,6 +27,8 @@ class EpisodeResult:
     :param min_singular_value: smallest GJM singular value seen at the guidance steps.
     :param verdict: the papers' success verdict.
     :param stopped_singular: the episode stopped early on a singular configuration.
+    :param extra: the task's extra error columns by name, (k,) each (e.g. paper 001's
+        ``ee_attitude`` and ``joint_angle``).
     """
 
     t: NDArray[np.float64]
@@ -36,6 +38,7 @@ class EpisodeResult:
     min_singular_value: float
     verdict: Verdict
     stopped_singular: bool
+    extra: dict[str, NDArray[np.float64]] = field(default_factory=dict)
 
 
 def run_episode(setup: EpisodeSetup, guidance: Guidance) -> EpisodeResult:
@@ -51,7 +54,10 @@ def run_episode(setup: EpisodeSetup, guidance: Guidance) -> EpisodeResult:
         min_sv = min(min_sv, sigma)
         singular = sigma < monitor.min_singular_value
     t = np.array([s[0] for s in samples])
-    errors = np.array([s[1] for s in samples]).reshape(-1, 4)
+    names = type(samples[0][1])._fields if samples else ()
+    errors = np.array([tuple(s[1]) for s in samples]).reshape(-1, max(len(names), 4))
     inside = [monitor.thresholds.inside(s[1]) for s in samples]
     verdict = evaluate(t, inside, monitor.period, monitor.thresholds.hold_time, singular)
-    return EpisodeResult(t, errors[:, 0], errors[:, 1], errors[:, 2], min_sv, verdict, singular)
+    extra = {name: errors[:, i] for i, name in enumerate(names[4:], 4)}
+    return EpisodeResult(t, errors[:, 0], errors[:, 1], errors[:, 2], min_sv, verdict, singular,
+                         extra)

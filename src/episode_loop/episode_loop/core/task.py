@@ -42,4 +42,9 @@ class Task(Protocol):
 
     def errors(self, base_rotation: NDArray[np.float64], ee: pin.SE3,
                goal: pin.SE3) -> PoseErrors:
-        """The judged errors from the true base attitude, ee pose and goal (world)."""
+        """The judged errors from the true base attitude, ee pose and goal (world).
+
+        A plant with a ball-jointed payload also passes ``payload_rotation=`` (its ``eeRp``);
+        a task that judges the held body accepts it. The first four fields are
+        :class:`PoseErrors`'; any further ones are extra columns of the series.
+        """

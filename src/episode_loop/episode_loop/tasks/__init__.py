@@ -9,6 +9,7 @@ from ..core.task import Task
 #: Task name -> ``module:attribute`` of its :class:`~episode_loop.core.task.Task`.
 TASKS = {
     'motion_sync': 'episode_loop.tasks.motion_sync:TASK',
+    'post_grasp': 'episode_loop.tasks.post_grasp:TASK',
 }
 
 

@@ -31,23 +31,14 @@ from target_sim.core.setup import TargetSetup
 
 from ..core.episode_setup import EpisodeSetup, GuidanceSetup, MonitorSetup
 from ..core.pose_errors import PoseErrors, Thresholds, pose_errors
+from .common import EpisodeTiming, check_vector
 
 #: Initial arm joints of papers 001/002, deg.
 Q_M0_DEG = (0.0, 285.0, 0.0, 210.0, 0.0, 75.0, 0.0)
 
 
-def _tuple(field_name: str, value: object, size: int) -> None:
-    values = np.asarray(value, dtype=float).reshape(-1)
-    require(values.size == size and bool(np.all(np.isfinite(values))), field_name,
-            f'expected {size} finite numbers, got {value!r}')
-
-
-def _whole(field_name: str, ratio: float, message: str) -> None:
-    require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1, field_name, message)
-
-
 @dataclass(frozen=True)
-class MotionSyncScenario:
+class MotionSyncScenario(EpisodeTiming):
     """Everything that defines one episode; sampled per episode by :func:`sample_scenario`.
 
     :param omega_trg_deg: target spin about its major axis, deg/s (paper 000: [-3, 3]).
@@ -95,40 +86,14 @@ class MotionSyncScenario:
     def __post_init__(self) -> None:
         for name in ('omega_trg_deg', 'omega_err_deg'):
             require(bool(np.isfinite(getattr(self, name))), name, 'must be finite')
-        _tuple('base_offset', self.base_offset, 3)
-        _tuple('joint_offsets_deg', self.joint_offsets_deg, len(Q_M0_DEG))
-        _tuple('grasp_point', self.grasp_point, 2)
+        check_vector('base_offset', self.base_offset, 3)
+        check_vector('joint_offsets_deg', self.joint_offsets_deg, len(Q_M0_DEG))
+        check_vector('grasp_point', self.grasp_point, 2)
         require(float(np.hypot(*self.grasp_point)) <= self.target.radius, 'grasp_point',
                 f'{self.grasp_point} is off the target face (radius {self.target.radius} m)')
-        for name in ('target_distance', 'duration', 'controller_rate_hz', 'monitor_rate_hz',
-                     'guidance_period'):
-            require_positive(name, getattr(self, name))
+        require_positive('target_distance', self.target_distance)
         require(self.standoff >= 0.0, 'standoff', 'must be >= 0')
-        require(self.min_singular_value >= 0.0, 'min_singular_value', 'must be >= 0')
-        _whole('monitor_rate_hz', self.controller_rate_hz / self.monitor_rate_hz,
-               'must divide controller_rate_hz')
-        _whole('guidance_period', self.guidance_period * self.monitor_rate_hz,
-               'must be a whole number of monitor periods')
-        # The graph stops at the duration, the in-process episode at a guidance step: they are
-        # one episode only when these coincide.
-        _whole('duration', self.duration / self.guidance_period,
-               f'must be a whole number of guidance periods ({self.guidance_period} s)')
-
-    @property
-    def dt(self) -> float:
-        return 1.0 / self.controller_rate_hz
-
-    @property
-    def monitor_dt(self) -> float:
-        return 1.0 / self.monitor_rate_hz
-
-    @property
-    def ticks_per_sample(self) -> int:
-        return int(round(self.controller_rate_hz / self.monitor_rate_hz))
-
-    @property
-    def samples_per_step(self) -> int:
-        return int(round(self.guidance_period * self.monitor_rate_hz))
+        self.check_timing()
 
 
 @dataclass(frozen=True)
