@@ -27,6 +27,7 @@ setup(
             'mc = monte_carlo.campaign_command:register_mc',
             'report = monte_carlo.campaign_command:register_report',
         ],
-        'spacegnc.systems': ['motion_sync = monte_carlo.motion_sync_system:SYSTEM'],
+        'spacegnc.systems': ['motion_sync = monte_carlo.motion_sync_system:SYSTEM',
+                             'post_grasp = monte_carlo.post_grasp_system:SYSTEM'],
     },
 )

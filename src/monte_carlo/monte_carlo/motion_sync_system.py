@@ -22,6 +22,7 @@ import yaml
 from drl_guidance.core.selection import build_guidance, select_guidance
 from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
 from episode_loop.core.run import run_episode
+from episode_loop.core.task import Task
 from episode_loop.graph import EpisodeGraph, remove_recorded_shm
 from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
@@ -43,40 +44,43 @@ def check_duration(duration: float, name: str = 'duration') -> None:
             f'must be <= {MAX_DURATION_S:g} s (a simulated day), got {duration:g}')
 
 
-def scenario_of(spec: RunSpec) -> MotionSyncScenario:
+def scenario_of(spec: RunSpec, task: Task = TASK) -> MotionSyncScenario:
     """The run's scenario (see the module docstring)."""
-    return build_scenario(spec.campaign, spec.parameters(), spec.rng(1))
+    return build_scenario(spec.campaign, spec.parameters(), spec.rng(1), task)
 
 
 def build_scenario(campaign: CampaignSpec, parameters: Mapping[str, Any],
-                   rng: np.random.Generator) -> MotionSyncScenario:
-    base = from_dict(MotionSyncScenario, dict(parameters), 'scenario')
+                   rng: np.random.Generator, task: Task = TASK) -> MotionSyncScenario:
+    """``task``'s scenario of a run: fixed values, the task's draw, fixed values again."""
+    scenario_type = task.scenario_type
+    base = from_dict(scenario_type, dict(parameters), 'scenario')
     check_duration(base.duration, 'scenario.duration')
     if campaign.randomisation is None:
         return base
-    drawn = TASK.sample(rng, randomisation(campaign), base)
-    return from_dict(MotionSyncScenario, merge(to_dict(drawn), _dotted(parameters)), 'scenario')
+    drawn = task.sample(rng, randomisation(campaign, task), base)
+    return from_dict(scenario_type, merge(to_dict(drawn), _dotted(parameters)), 'scenario')
 
 
-def check_runnable(scenario: MotionSyncScenario) -> EpisodeSetup:
+def check_runnable(scenario: MotionSyncScenario, task: Task = TASK) -> EpisodeSetup:
     """The scenario's setup, once its plant builds (a lock on a joint the arm lacks, a state
     that does not fit the model): what a run would find only when it starts."""
-    setup = TASK.setup(scenario)
+    setup = task.setup(scenario)
     setup.plant.build()
     return setup
 
 
-def randomisation(campaign: CampaignSpec) -> Randomisation:
+def randomisation(campaign: CampaignSpec, task: Task = TASK) -> Randomisation:
     """The file's ``randomisation`` section, checked: ranges low <= high, sizes >= 0."""
-    rnd = from_dict(Randomisation, dict(campaign.randomisation or {}), 'randomisation')
-    for f in fields(Randomisation):
+    rnd = from_dict(task.randomisation_type, dict(campaign.randomisation or {}),
+                    'randomisation')
+    for f in fields(rnd):
         value = getattr(rnd, f.name)
         if isinstance(value, tuple):
             require(value[0] <= value[1], f'randomisation.{f.name}',
                     f'low must be <= high, got {list(value)}')
         elif value is not None:
             require(value >= 0.0, f'randomisation.{f.name}', f'must be >= 0, got {value}')
-    if rnd.target_radius is not None:
+    if getattr(rnd, 'target_radius', None) is not None:
         require(rnd.target_radius[0] > 0.0, 'randomisation.target_radius',
                 f'radii must be > 0, got {list(rnd.target_radius)}')
     return rnd
@@ -102,8 +106,8 @@ def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
         raise ValueError(f'guidance: cannot use {guidance!r}: {exc}') from None
 
 
-def run_setup(spec: RunSpec, scenario: MotionSyncScenario) -> EpisodeSetup:
-    setup = TASK.setup(scenario)
+def run_setup(spec: RunSpec, scenario: MotionSyncScenario, task: Task = TASK) -> EpisodeSetup:
+    setup = task.setup(scenario)
     return replace(setup, guidance=guidance_setup(setup.guidance, spec.campaign.guidance))
 
 
@@ -111,6 +115,7 @@ class MotionSyncSystem:
     """Paper 000's motion synchronisation (and paper 002's joint failures, with ``locks``)."""
 
     name = 'motion_sync'
+    task: Task = TASK
     parameters = ('omega_trg_deg', 'omega_err_deg', 'target_radius', 'grasp_radius',
                   'base_offset', 'joint_offset_deg', 'locked_joint')
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
@@ -120,23 +125,26 @@ class MotionSyncSystem:
 
     def validate(self, campaign: CampaignSpec) -> None:
         """Build the scenario with every distribution at each of its extremes."""
-        randomisation(campaign)
+        task = self.task
+        randomisation(campaign, task)
         rng = np.random.default_rng(0)
-        setup = check_runnable(build_scenario(campaign, campaign.parameters({}), rng))
+        setup = check_runnable(build_scenario(campaign, campaign.parameters({}), rng, task),
+                               task)
         guidance_setup(setup.guidance, campaign.guidance)
         firsts = {name: d.extremes()[0] for name, d in campaign.distributions.items()}
         for name, distribution in campaign.distributions.items():
             for value in distribution.extremes():
                 try:
                     check_runnable(build_scenario(
-                        campaign, campaign.parameters({**firsts, name: value}), rng))
+                        campaign, campaign.parameters({**firsts, name: value}), rng, task),
+                        task)
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
 
     def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]:
         for spec in runs:
-            scenario = scenario_of(spec)
-            setup = run_setup(spec, scenario)
+            scenario = scenario_of(spec, self.task)
+            setup = run_setup(spec, scenario, self.task)
             if spec.run_dir:      # the resolved scenario: spacegnc episode/launch replay it
                 fresh_run_dir(Path(spec.run_dir))
                 (Path(spec.run_dir) / 'scenario.yaml').write_text(
@@ -149,8 +157,14 @@ class MotionSyncSystem:
                 result = {'t': episode.t, 'along': episode.along, 'across': episode.across,
                           'attitude': episode.attitude, 'success': v.success,
                           'first_entry': v.first_entry, 'longest_inside': v.longest_inside,
-                          'cause': v.cause, 'min_singular_value': episode.min_singular_value}
-            yield _row(spec, scenario, result)
+                          'cause': v.cause, 'min_singular_value': episode.min_singular_value,
+                          **episode.extra}
+            yield self.row(spec, scenario, result)
+
+    def row(self, spec: RunSpec, scenario: MotionSyncScenario,
+            result: Mapping[str, Any]) -> dict:
+        """The results row of one run (``result``: the episode's series and verdict)."""
+        return _row(spec, scenario, result)
 
 
 def fresh_run_dir(run_dir: Path) -> None:
@@ -186,6 +200,13 @@ def _row(spec: RunSpec, scenario: MotionSyncScenario, result: Mapping[str, Any])
         'locked_joint': ' '.join(str(lock.joint) for lock in scenario.locks),
         'duration': scenario.duration,
     }
+    return {**row, **result_columns(result, scenario.monitor_rate_hz)}
+
+
+def result_columns(result: Mapping[str, Any], monitor_rate_hz: float) -> dict:
+    """The verdict's and the error series' columns of a row, and the series kept for the
+    envelope figure (none for a run without a series: a graph that gave no verdict)."""
+    row: dict[str, Any] = {}
     if 't' not in result:
         return row
     t = np.asarray(result['t'])
@@ -194,7 +215,7 @@ def _row(spec: RunSpec, scenario: MotionSyncScenario, result: Mapping[str, Any])
                min_singular_value=result['min_singular_value'],
                final_along=float(errors['along'][-1]), final_across=float(errors['across'][-1]),
                final_attitude_deg=math.degrees(errors['attitude'][-1]))
-    step = max(1, round(scenario.monitor_rate_hz / SERIES_RATE_HZ))
+    step = max(1, round(monitor_rate_hz / SERIES_RATE_HZ))
     row['series'] = {'t': t[step - 1::step],
                      **{key: value[step - 1::step] for key, value in errors.items()}}
     return row
