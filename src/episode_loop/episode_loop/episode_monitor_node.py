@@ -65,8 +65,11 @@ class EpisodeMonitorNode(GraphNode):
         self._end_ns = round(setup.duration * 1e9)
         self._next_sample = self._sample_ns
         self._next_check = 0
-        self._join = StampJoin(('ee', 'base', 'joints', 'goal'))
-        self._series: list[tuple[float, float, float, float]] = []
+        # A plant with a ball-jointed payload also sends the joint's quaternion (paper 001).
+        self._ball = self._servicer.layout.payload_q is not None
+        self._join = StampJoin(('ee', 'base', 'joints', 'goal', *(('payload',) * self._ball)))
+        self._series: list[tuple[float, ...]] = []
+        self._columns: tuple[str, ...] = ()          # the task's extra error columns
         self._inside: list[bool] = []
         self._min_sv = math.inf
         self._verdict: Verdict | None = None
@@ -83,7 +86,9 @@ class EpisodeMonitorNode(GraphNode):
                 ('base', T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0]),
                 ('joints', T.JOINT_STATES,
                  lambda m, name: joint_state_arrays(m, self._names, name)[0]),
-                ('goal', T.GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name))):
+                ('goal', T.GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name)),
+                *((('payload', T.PAYLOAD_ODOM, lambda m, name: odometry_arrays(m, name)[0][3:]),)
+                  * self._ball)):
             subscribe_by_stamp(self, topic, partial(self._wanted, key),
                                partial(self._keep, key, topic.name, parse))
 
@@ -93,7 +98,8 @@ class EpisodeMonitorNode(GraphNode):
         if self._verdict is not None:
             return False
         sample = key != 'joints' and ns % self._sample_ns == 0 and ns >= self._next_sample
-        check = key in ('joints', 'base') and ns % self._check_ns == 0 and ns >= self._next_check
+        check = (key in ('joints', 'base', 'payload') and ns % self._check_ns == 0
+                 and ns >= self._next_check)
         return sample or check
 
     def _keep(self, key: str, topic: str, parse, msg: object, ns: int) -> None:
@@ -122,17 +128,17 @@ class EpisodeMonitorNode(GraphNode):
             ns = min(self._next_sample, self._next_check)
             is_sample, is_check = ns == self._next_sample, ns == self._next_check
             names = ('base', *(('ee', 'goal') if is_sample else ()),
-                     *(('joints',) if is_check else ()))
+                     *(('joints',) if is_check else ()), *(('payload',) * self._ball))
             inputs = self._join.take(ns, names)
             if inputs is None:
                 return
             got = dict(zip(names, inputs, strict=True))
             if is_sample:
-                self._sample(ns, got['base'], got['ee'], got['goal'])
+                self._sample(ns, got['base'], got['ee'], got['goal'], got.get('payload'))
                 self._next_sample += self._sample_ns
             singular = False
             if is_check:
-                q = np.concatenate((got['base'], got['joints']))
+                q = np.concatenate((got['base'], got['joints'], got.get('payload', ())))
                 sigma = float(self._servicer.gjm_singular_values(q)[-1])
                 self._min_sv = min(self._min_sv, sigma)
                 singular = sigma < self._setup.min_singular_value
@@ -140,12 +146,19 @@ class EpisodeMonitorNode(GraphNode):
             if singular or ns >= self._end_ns:
                 self._finish(singular)
 
-    def _sample(self, ns: int, base_xyzquat: np.ndarray, ee: pin.SE3, goal: pin.SE3) -> None:
+    def _sample(self, ns: int, base_xyzquat: np.ndarray, ee: pin.SE3, goal: pin.SE3,
+                payload_quaternion: np.ndarray | None) -> None:
         rotation = pin.Quaternion(base_xyzquat[3:7]).toRotationMatrix()
-        errors = self._task.errors(rotation, ee, goal)
+        if payload_quaternion is None:
+            errors = self._task.errors(rotation, ee, goal)
+        else:
+            errors = self._task.errors(
+                rotation, ee, goal,
+                payload_rotation=pin.Quaternion(payload_quaternion).toRotationMatrix())
         inside = self._setup.thresholds.inside(errors)
         t = seconds_from_ns(ns)
-        self._series.append((t, errors.along, errors.across, errors.attitude))
+        self._columns = errors._fields[4:]
+        self._series.append((t, errors.along, errors.across, errors.attitude, *errors[4:]))
         self._inside.append(inside)
         self._publish(DiagnosticStatus.OK, 'running', {
             't': t, 'along': errors.along, 'across': errors.across,
@@ -154,7 +167,7 @@ class EpisodeMonitorNode(GraphNode):
 
     def _finish(self, singular: bool, cause: str = '') -> None:
         """Judge the series; ``cause`` overrides the verdict's (a lost node)."""
-        series = np.array(self._series).reshape(-1, 4)
+        series = np.array(self._series).reshape(-1, 4 + len(self._columns))
         verdict = evaluate(series[:, 0], self._inside, self._setup.period,
                            self._setup.thresholds.hold_time, singular)
         if cause:
@@ -168,7 +181,8 @@ class EpisodeMonitorNode(GraphNode):
             partial = path.with_name(path.name + '.partial')
             partial.write_text(json.dumps({
                 **summary, 't': series[:, 0].tolist(), 'along': series[:, 1].tolist(),
-                'across': series[:, 2].tolist(), 'attitude': series[:, 3].tolist()}))
+                'across': series[:, 2].tolist(), 'attitude': series[:, 3].tolist(),
+                **{name: series[:, 4 + i].tolist() for i, name in enumerate(self._columns)}}))
             partial.replace(path)
         level = DiagnosticStatus.OK if verdict.success else DiagnosticStatus.ERROR
         self._publish(level, 'verdict: ' + ('success' if verdict.success

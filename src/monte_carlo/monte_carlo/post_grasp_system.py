@@ -1,4 +1,5 @@
-"""The ``post_grasp`` campaign system: paper 001's post-grasp reconfiguration, in process.
+"""The ``post_grasp`` campaign system: paper 001's post-grasp reconfiguration, in process or as
+the ROS graph.
 
 The same campaign machinery as :mod:`.motion_sync_system` (fixed values, the task's draw with the
 file's ``randomisation``, the fixed values again; the classical or a learned guidance) on the
@@ -31,7 +32,6 @@ class PostGraspSystem(MotionSyncSystem):
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'final_ee_attitude_deg', 'max_joint_angle_deg',
                'final_joint_angle_deg', 'min_singular_value', 'duration')
-    backends = ('inproc',)
 
     def row(self, spec: RunSpec, scenario: PostGraspScenario,
             result: Mapping[str, Any]) -> dict:

@@ -162,6 +162,8 @@ class PlantSimNode(GraphNode):
         self._joint_states = T.publisher(self, T.JOINT_STATES)
         self._base_odom = T.publisher(self, T.BASE_ODOM)
         self._ee_pose = T.publisher(self, T.EE_POSE)
+        self._payload_odom = (T.publisher(self, T.PAYLOAD_ODOM)
+                              if servicer.layout.payload_q is not None else None)
         self._clock_ticks = max(1, round(params['clock_period'] * 1e9 / self._dt_ns))
         self._marker_ticks = round(params['marker_period'] * 1e9 / self._dt_ns)
         if self._marker_ticks:
@@ -371,6 +373,11 @@ class PlantSimNode(GraphNode):
         self._joint_states.publish(joint_state_msg(ns, self._names, q[arm_q], v[arm_v]))
         self._base_odom.publish(odometry_msg(ns, 'world', 'base', q[:7], v[:6]))
         self._ee_pose.publish(pose_stamped_msg(ns, 'world', plant.servicer.ee_placement(q)))
+        if self._payload_odom is not None:
+            ball_q, ball_v = plant.servicer.layout.payload_q, plant.servicer.layout.payload_v
+            self._payload_odom.publish(odometry_msg(
+                ns, 'ee', 'payload', np.concatenate((np.zeros(3), q[ball_q])),
+                np.concatenate((np.zeros(3), v[ball_v]))))
         if self._marker_ticks and self._tick % self._marker_ticks == 0:
             self._markers.publish(marker_array(ns, 'world', 'servicer', self._visuals.shapes(q),
                                                (0.75, 0.75, 0.8, 1.0)))

@@ -111,13 +111,13 @@ class EpisodeSim:
     def _errors(self, goal: pin.SE3) -> PoseErrors:
         q = self.plant.state[0]
         rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
-        ee = self.plant.servicer.ee_placement(q)
-        payload_q = self.plant.servicer.layout.payload_q
-        if payload_q is None:
+        servicer = self.plant.servicer
+        ee = servicer.ee_placement(q)
+        if servicer.layout.payload_q is None:
             return self.task.errors(rotation, ee, goal)
         # A ball-jointed payload: the task may judge the held body's attitude (paper 001).
         return self.task.errors(rotation, ee, goal,
-                                payload_rotation=pin.Quaternion(q[payload_q]).toRotationMatrix())
+                                payload_rotation=servicer.payload_rotation(q))
 
     def smallest_singular_value(self) -> float:
         """Of the true servicer's Generalized Jacobian Matrix."""

@@ -181,6 +181,13 @@ class ServicerModel:
         pin.forwardKinematics(self.model, self.data, q)
         return pin.updateFramePlacement(self.model, self.data, self.ee_frame_id).copy()
 
+    def payload_rotation(self, q: Vector) -> Matrix | None:
+        """``eeRp`` (3, 3), the ball-jointed payload's rotation in the ee frame (``None``
+        without a ball joint: a welded payload turns with the ee)."""
+        if self.layout.payload_q is None:
+            return None
+        return pin.Quaternion(q[self.layout.payload_q]).toRotationMatrix()
+
     def ee_jacobian(self, q: Vector) -> Matrix:
         """J_E (6, nv): ``[v_ee; w_ee] = J_E v`` in world axes (paper 001 eq. (2))."""
         return pin.computeFrameJacobian(self.model, self.data, q, self.ee_frame_id,

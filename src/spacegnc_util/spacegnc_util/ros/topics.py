@@ -54,6 +54,9 @@ CLOCK = Topic('/clock', Clock, EPISODE_QOS, 'plant_sim')
 JOINT_STATES = Topic('servicer/joint_states', JointState, EPISODE_QOS, 'plant_sim')
 BASE_ODOM = Topic('servicer/base/odom', Odometry, EPISODE_QOS, 'plant_sim')
 EE_POSE = Topic('servicer/ee/pose', PoseStamped, EPISODE_QOS, 'plant_sim')
+#: A ball-jointed payload's joint state (paper 001): its pose in the ee frame (zero position,
+#: the joint's quaternion) and its rate; only from a plant with a ball joint.
+PAYLOAD_ODOM = Topic('servicer/payload/odom', Odometry, EPISODE_QOS, 'plant_sim')
 SERVICER_MARKERS = Topic('servicer/markers', MarkerArray, EPISODE_QOS, 'plant_sim')
 TARGET_ODOM = Topic('target/odom', Odometry, EPISODE_QOS, 'target_sim')
 GRASP_POSE = Topic('target/grasp/pose', PoseStamped, EPISODE_QOS, 'target_sim')
@@ -85,11 +88,11 @@ def alive(node: str) -> Topic:
     return Topic(f'episode/alive/{node}', Empty, ALIVE_QOS, node)
 
 
-#: Every topic of one motion-synchronisation episode but the ``alive`` ones, by name.
+#: Every topic of one episode but the ``alive`` ones, by name (``PAYLOAD_ODOM``: paper 001's).
 EPISODE_TOPICS = {topic.name: topic for topic in (
     CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, TARGET_ODOM, GRASP_POSE,
     TARGET_MARKERS, NAV_JOINT_STATES, NAV_BASE_ODOM, NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT,
-    JOINT_EFFORT, BASE_WRENCH, STATUS)}
+    JOINT_EFFORT, BASE_WRENCH, STATUS, PAYLOAD_ODOM)}
 
 
 def publisher(node: Node, topic: Topic, **kwargs: Any) -> Publisher:
