@@ -26,6 +26,7 @@ setup(
         'console_scripts': [
             'guidance = drl_guidance.guidance_node:main',
         ],
-        'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register'],
+        'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register',
+                              'post_grasp = drl_guidance.training.command:register_post_grasp'],
     },
 )

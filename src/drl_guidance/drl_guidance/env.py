@@ -34,6 +34,8 @@ import gymnasium as gym
 import numpy as np
 from episode_loop.core.loop import EpisodeSim
 from episode_loop.core.pose_errors import PoseErrors
+from episode_loop.core.task import Task
+from episode_loop.tasks import post_grasp
 from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.model import ServicerModel
@@ -42,6 +44,8 @@ from .core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE, build_observatio
 from .core.reward import apf_potential, apf_reward
 
 ENV_ID = 'MotionSync-v0'
+#: Paper 001's post-grasp reconfiguration on the same adapter (:class:`PostGraspEnv`).
+POST_GRASP_ENV_ID = 'PostGrasp-v0'
 
 
 class MotionSyncEnv(gym.Env):
@@ -54,16 +58,18 @@ class MotionSyncEnv(gym.Env):
     """
 
     metadata = {'render_modes': []}
+    #: The task whose episodes this environment steps (its scenario and randomisation types).
+    task: Task = TASK
 
     def __init__(self, randomisation: Randomisation | None = None, duration: float = 420.0,
                  max_joint_rate: float = MAX_JOINT_RATE,
                  base_scenario: MotionSyncScenario | None = None) -> None:
         if not max_joint_rate > 0.0:
             raise ValueError(f'max_joint_rate must be > 0, got {max_joint_rate!r}')
-        self.randomisation = randomisation or Randomisation()
+        self.randomisation = randomisation or self.task.randomisation_type()
         self.duration = float(duration)
         self.max_joint_rate = float(max_joint_rate)
-        self.base_scenario = replace(base_scenario or MotionSyncScenario(),
+        self.base_scenario = replace(base_scenario or self.task.scenario_type(),
                                      duration=self.duration)
         n_joints = len(ServicerModel(self.base_scenario.ctc.model).joint_names)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (n_joints,), dtype=np.float32)
@@ -82,13 +88,13 @@ class MotionSyncEnv(gym.Env):
             self.randomisation = options['randomisation']
         scenario = options.get('scenario')
         if scenario is None:
-            scenario = TASK.sample(self.np_random, self.randomisation, self.base_scenario)
+            scenario = self.task.sample(self.np_random, self.randomisation, self.base_scenario)
             scenario = replace(scenario, nav_seed=int(self.np_random.integers(2 ** 31)))
-        elif not isinstance(scenario, MotionSyncScenario):
-            raise TypeError(f"options['scenario'] must be a MotionSyncScenario, "
+        elif not isinstance(scenario, self.task.scenario_type):
+            raise TypeError(f"options['scenario'] must be a {self.task.scenario_type.__name__}, "
                             f'got {type(scenario).__name__}')
         self.scenario = scenario
-        self.sim = EpisodeSim(TASK.setup(scenario))
+        self.sim = EpisodeSim(self.task.setup(scenario))
         model = self.sim.setup.guidance.model
         if self.servicer is None or self.servicer.config != model:
             self.servicer = ServicerModel(model)
@@ -126,5 +132,15 @@ class MotionSyncEnv(gym.Env):
         }
 
 
+class PostGraspEnv(MotionSyncEnv):
+    """Paper 001's post-grasp reconfiguration: the same observation (eq. (7)), action (eq.
+    (8)), reward (eqs. (9)-(11)) and singular-GJM termination, on the post_grasp task (the
+    errors are the target's; the controller's and the observation's model carry no target)."""
+
+    task: Task = post_grasp.TASK
+
+
 if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point='drl_guidance.env:MotionSyncEnv')
+if POST_GRASP_ENV_ID not in gym.registry:
+    gym.register(id=POST_GRASP_ENV_ID, entry_point='drl_guidance.env:PostGraspEnv')

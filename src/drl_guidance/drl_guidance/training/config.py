@@ -8,8 +8,10 @@ agent step 0.3 s) and the choices measured here where they are silent (see the R
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 from episode_loop.tasks.motion_sync import Randomisation
+from episode_loop.tasks.post_grasp import Randomisation as PostGraspRandomisation
 from spacegnc_util.core.validation import (
     require,
     require_choice,
@@ -103,6 +105,9 @@ class TrainConfig:
     :param randomisation: per-episode ranges (paper 000's by default).
     """
 
+    #: The task trained on (``spacegnc train <task>``; its environment in ``run.ENVS``).
+    task: ClassVar[str] = 'motion_sync'
+
     steps: int = 60_000
     seed: int = 0
     n_envs: int = 2
@@ -117,3 +122,14 @@ class TrainConfig:
         require(self.n_envs >= 1, 'n_envs', 'must be >= 1')
         require_positive('episode_duration', self.episode_duration)
         require(self.checkpoint_every >= 1, 'checkpoint_every', 'must be >= 1')
+
+
+@dataclass(frozen=True)
+class PostGraspTrainConfig(TrainConfig):
+    """A training run on paper 001's post-grasp task (YAML: ``config/train_post_grasp.yaml``).
+
+    :param randomisation: per-episode ranges (paper 001 trains on case 1 only: 20 kg, rigid).
+    """
+
+    task: ClassVar[str] = 'post_grasp'
+    randomisation: PostGraspRandomisation = field(default_factory=PostGraspRandomisation)

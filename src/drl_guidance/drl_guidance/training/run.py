@@ -43,7 +43,7 @@ from tqdm import tqdm
 
 from ..core.observation import MAX_JOINT_RATE, OBSERVATION_LAYOUT, OBSERVATION_SIZE
 from ..core.policy import save_policy
-from ..env import MotionSyncEnv
+from ..env import MotionSyncEnv, PostGraspEnv
 from .config import TrainConfig
 from .curve import plot_training_curve
 from .imitation import ExpertLabels, warm_start
@@ -101,10 +101,14 @@ def _append_row(path: Path, fields: tuple[str, ...], row: dict[str, Any]) -> Non
         writer.writerow(row)
 
 
+#: The environment of each task trained on.
+ENVS = {'motion_sync': MotionSyncEnv, 'post_grasp': PostGraspEnv}
+
+
 def make_venv(config: TrainConfig) -> VecEnv:
-    """``n_envs`` MotionSync-v0 environments, one process each (one in-process when 1)."""
+    """``n_envs`` environments of the config's task, one process each (one in-process when 1)."""
     return make_vec_env(
-        MotionSyncEnv, n_envs=config.n_envs, seed=config.seed, wrapper_class=ExpertLabels,
+        ENVS[config.task], n_envs=config.n_envs, seed=config.seed, wrapper_class=ExpertLabels,
         env_kwargs={'randomisation': config.randomisation,
                     'duration': config.episode_duration},
         monitor_kwargs={'info_keywords': ('inside',)},
@@ -190,7 +194,7 @@ class TrainingRun:
         """Write config.yaml, or on resume check it is the same run (``steps`` may grow)."""
         path = self.out / 'config.yaml'
         if resume and path.is_file():
-            saved = load_yaml(TrainConfig, path, 'config')
+            saved = load_yaml(type(self.config), path, 'config')
             if replace(saved, steps=self.config.steps) != self.config:
                 raise ValueError(f'{path}: --resume with settings that differ from the run in '
                                  f'{self.out} (only --steps may change)')
@@ -291,7 +295,7 @@ class TrainingRun:
         actor = {key.removeprefix('mlp_extractor.'): value for key, value in state.items()
                  if key.startswith(('mlp_extractor.policy_net.', 'action_net.'))}
         provenance = {
-            'trained_by': 'spacegnc train motion_sync',
+            'trained_by': f'spacegnc train {self.config.task}',
             'seed': self.config.seed,
             'ppo_timesteps': int(model.num_timesteps),
             'ppo_episodes': episodes,
