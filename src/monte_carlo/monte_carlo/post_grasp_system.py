@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 from episode_loop.tasks.post_grasp import TASK, PostGraspScenario
 
-from .core.scenario_file import RunSpec
-from .motion_sync_system import MotionSyncSystem, result_columns
+from .core.scenario_file import CampaignSpec, RunSpec
+from .motion_sync_system import MotionSyncSystem, guidance_setup, result_columns
 
 
 class PostGraspSystem(MotionSyncSystem):
@@ -32,6 +32,19 @@ class PostGraspSystem(MotionSyncSystem):
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'final_ee_attitude_deg', 'max_joint_angle_deg',
                'final_joint_angle_deg', 'min_singular_value', 'duration')
+
+    def validate(self, campaign: CampaignSpec) -> None:
+        """The motion_sync checks, and a learned guidance trained for this task (there is no
+        shipped post-grasp policy: ``ppo`` names the motion-synchronisation one)."""
+        super().validate(campaign)
+        if campaign.guidance != 'classical':
+            from drl_guidance.core.policy import check_task, load_policy  # torch: only here
+            setup = TASK.setup(PostGraspScenario())
+            policy_file = guidance_setup(setup.guidance, campaign.guidance).policy_file
+            try:
+                check_task(load_policy(policy_file), self.name)
+            except ValueError as exc:
+                raise ValueError(f'guidance: cannot use {campaign.guidance!r}: {exc}') from None
 
     def row(self, spec: RunSpec, scenario: PostGraspScenario,
             result: Mapping[str, Any]) -> dict:

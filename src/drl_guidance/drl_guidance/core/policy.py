@@ -252,6 +252,16 @@ def check_fit(policy: Policy, model: ServicerConfig) -> ServicerModel:
     return servicer
 
 
+def check_task(policy: Policy, task: str) -> None:
+    """A ValueError naming ``meta.trained_by`` unless ``policy`` was trained for ``task``
+    (``spacegnc train <task>``): a motion-synchronisation policy has learnt another goal, and
+    would fly a grasped target with the same observation size."""
+    trained_by = str(policy.meta.get('trained_by', ''))
+    if trained_by.split()[-1:] != [task]:
+        raise ValueError(f'policy_file {policy.path}: meta.trained_by is {trained_by!r}, not '
+                         f"'spacegnc train {task}' (a policy trained for another task)")
+
+
 class PolicyGuidance:
     """Callable ``NavState -> desired joint rates (n,)``, rad/s, acting with the mean action.
 

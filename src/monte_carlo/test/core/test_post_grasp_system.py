@@ -54,3 +54,9 @@ def test_a_run_gives_paper_001s_columns_on_the_ball_joint():
     assert rows[0]['mass'] != rows[1]['mass']
     again = list(SYSTEM.run_batch([run_spec(spec, 1)]))[0]
     assert again['final_across'] == rows[1]['final_across']            # a run is its seed
+
+
+def test_a_policy_trained_for_another_task_is_refused_naming_the_field():
+    with pytest.raises(ValueError, match=r"^guidance: cannot use 'ppo': .*meta\.trained_by "
+                                         r"is 'spacegnc train motion_sync'"):
+        SYSTEM.validate(campaign(guidance='ppo'))
