@@ -13,6 +13,14 @@ pull toward the nominal joint angles (the arm is redundant: 7 joints for 6 const
 ``J_m`` is the arm block of the ee Jacobian in base axes: the base is actively held (free-flying),
 so the arm moves the ee relative to a base that stays put. The result is scaled down as a whole,
 direction kept, to the joint-rate limit.
+
+Set-point anti-windup (``setpoint_leak`` > 0, paper 001's unknown target): the controller
+integrates the rates into its set-point, so when the joints lag it (a computed-torque controller
+whose model lacks a heavy held target has a fraction of the gain it believes), the set-point runs
+ahead, its position error builds torque that overshoots, and the pose loop oscillates. The law
+then keeps the set-point it commanded (the controller's integration, replayed from ``arm_q0``)
+and subtracts ``k_leak (q_sp - q)``, so the set-point stays near the measured joints. It needs
+no model of the target. ``setpoint_leak = 0`` is the plain law above.
 """
 
 from __future__ import annotations
@@ -27,6 +35,7 @@ from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.core.validation import (
     finite_vector,
+    require,
     require_non_negative,
     require_positive,
 )
@@ -43,6 +52,8 @@ class DlsConfig:
     :param max_joint_rate: rad/s, the bound of every output rate.
     :param nullspace_gain: 1/s, pull toward the nominal joint angles.
     :param feedforward: add the goal's motion relative to the base.
+    :param setpoint_leak: 1/s, pull of the commanded set-point toward the measured joints
+        (anti-windup, see the module docstring; 0: off).
     :param model: the kinematic model guidance uses.
     """
 
@@ -52,6 +63,7 @@ class DlsConfig:
     max_joint_rate: float = 0.06
     nullspace_gain: float = 0.05
     feedforward: bool = True
+    setpoint_leak: float = 0.0
     model: ServicerConfig = field(default_factory=ServicerConfig)
 
     def __post_init__(self) -> None:
@@ -60,6 +72,7 @@ class DlsConfig:
         require_non_negative('dls.damping', self.damping)
         require_positive('dls.max_joint_rate', self.max_joint_rate)
         require_non_negative('dls.nullspace_gain', self.nullspace_gain)
+        require_non_negative('dls.setpoint_leak', self.setpoint_leak)
 
 
 def relative_goal_twist(nav: NavState, rotation: NDArray[np.float64] | None = None) -> Vector:
@@ -86,7 +99,10 @@ class DlsGuidance:
     """Callable ``NavState -> desired joint rates (n,)``, rad/s."""
 
     def __init__(self, config: DlsConfig | None = None,
-                 nominal_joints: ArrayLike | None = None) -> None:
+                 nominal_joints: ArrayLike | None = None, arm_q0: ArrayLike | None = None,
+                 period: float = 0.3) -> None:
+        """:param arm_q0: (n,) the set-point the first segment starts from, rad (needed with
+        ``setpoint_leak``). :param period: guidance period, s (the set-point's integration)."""
         self.config = config or DlsConfig()
         self.servicer = ServicerModel(self.config.model)
         n = self.servicer.layout.n_arm
@@ -94,6 +110,11 @@ class DlsGuidance:
                          else finite_vector('dls.nominal_joints', nominal_joints, n))
         self._damping = self.config.damping ** 2 * np.eye(6)
         self._identity = np.eye(n)
+        self._period = float(period)
+        if self.config.setpoint_leak > 0.0:
+            require(arm_q0 is not None, 'dls.arm_q0', 'setpoint_leak needs the initial set-point')
+            self._setpoint = finite_vector('dls.arm_q0', arm_q0, n).copy()
+            self._last_rates = np.zeros(n)
 
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
@@ -115,7 +136,14 @@ class DlsGuidance:
         if cfg.nullspace_gain > 0.0:
             null = self._identity - pinv.dot(jac)
             rates += null.dot(cfg.nullspace_gain * (self._nominal - nav.joints))
+        if cfg.setpoint_leak > 0.0:
+            rates -= cfg.setpoint_leak * (self._setpoint - nav.joints)
         peak = float(np.max(np.abs(rates)))
         if peak > cfg.max_joint_rate:
             rates *= cfg.max_joint_rate / peak
+        if cfg.setpoint_leak > 0.0:
+            # The controller's set-point after this period (RateIntegrator: a linear ramp from
+            # the last rate to this one, so the position gains the mean of the two).
+            self._setpoint = self._setpoint + 0.5 * self._period * (self._last_rates + rates)
+            self._last_rates = rates.copy()
         return rates

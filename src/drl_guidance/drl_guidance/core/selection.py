@@ -21,8 +21,9 @@ def build_guidance(setup: GuidanceSetup) -> Guidance:
     if setup.kind == 'policy':
         from .policy import PolicyGuidance, load_policy  # torch only where it is used
         return PolicyGuidance(load_policy(setup.policy_file), setup.model)
-    return DlsGuidance(DlsConfig(model=setup.model),
-                       np.array(setup.nominal_joints) if setup.nominal_joints else None)
+    return DlsGuidance(DlsConfig(model=setup.model, setpoint_leak=setup.setpoint_leak),
+                       np.array(setup.nominal_joints) if setup.nominal_joints else None,
+                       setup.arm_q0 or None, setup.period)
 
 
 def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:

@@ -1,5 +1,7 @@
 """Paper 001's nominal case closed by the classical baseline, which knows nothing of the target."""
 
+from dataclasses import replace
+
 import numpy as np
 from drl_guidance.core.selection import build_guidance
 from episode_loop.core.run import run_episode
@@ -16,3 +18,17 @@ def test_the_baseline_carries_a_20_kg_welded_target_to_its_goal():
     assert result.verdict.longest_inside > 300.0                      # and it stays there
     assert set(result.extra) == {'ee_attitude', 'joint_angle'}
     np.testing.assert_array_equal(result.extra['ee_attitude'], result.attitude)   # rigid
+
+
+def test_with_a_heavy_target_the_set_point_anti_windup_is_what_keeps_the_loop_stable():
+    """160 kg at the ee: the controller, blind to it, has a fraction of its gain; the plain law
+    winds its set-point up and oscillates out of the region, the anti-windup holds it."""
+    scenario = TASK.sample(np.random.default_rng(1), Randomisation(mass=(10.0, 200.0)),
+                           PostGraspScenario())
+    assert scenario.target.mass > 150.0
+    results = {}
+    for leak in (0.0, scenario.dls_setpoint_leak):
+        setup = TASK.setup(replace(scenario, dls_setpoint_leak=leak))
+        results[leak] = run_episode(setup, build_guidance(setup.guidance)).verdict
+    assert not results[0.0].success
+    assert results[scenario.dls_setpoint_leak].success, results

@@ -14,7 +14,12 @@ from ctc_controller.core.ctc import ControllerSetup
 from navigation.core.measurement import NavigationSetup
 from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.plant import PlantSetup
-from spacegnc_util.core.validation import require, require_choice, require_positive
+from spacegnc_util.core.validation import (
+    require,
+    require_choice,
+    require_non_negative,
+    require_positive,
+)
 from target_sim.core.setup import TargetSetup
 
 from .pose_errors import Thresholds
@@ -32,6 +37,8 @@ class GuidanceSetup:
     :param model: the kinematic model guidance uses (the controller's, not the plant's).
     :param nominal_joints: (n,) null-space target, rad.
     :param arm_q0: (n,) the set-point the first segment starts from, rad.
+    :param setpoint_leak: 1/s, the classical law's set-point anti-windup (0: off; paper 001's
+        unknown held target: see ``drl_guidance.core.classical``).
     """
 
     kind: str = 'dls'
@@ -40,9 +47,11 @@ class GuidanceSetup:
     model: ServicerConfig = field(default_factory=ServicerConfig)
     nominal_joints: tuple[float, ...] = ()
     arm_q0: tuple[float, ...] = ()
+    setpoint_leak: float = 0.0
 
     def __post_init__(self) -> None:
         require_choice('kind', self.kind, GUIDANCE_KINDS)
+        require_non_negative('setpoint_leak', self.setpoint_leak)
         require_positive('period', self.period)
         require(self.kind != 'policy' or bool(self.policy_file), 'policy_file',
                 'kind policy needs a policy file')

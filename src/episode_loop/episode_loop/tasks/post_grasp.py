@@ -114,6 +114,8 @@ class PostGraspScenario(EpisodeTiming):
     :param goal_offset: (3,) drawn goal position minus the nominal one, world, m.
     :param goal_rotation_deg: (3,) drawn goal attitude relative to the nominal one, rotation
         vector in nominal target axes, deg.
+    :param dls_setpoint_leak: 1/s, the classical baseline's set-point anti-windup (see
+        ``drl_guidance.core.classical``; 0: the plain law, which oscillates with a heavy target).
     :param duration: episode length, s (paper 001: 420).
     :param controller_rate_hz: control (and integration) rate, Hz.
     :param monitor_rate_hz: rate of the error series, Hz.
@@ -137,6 +139,7 @@ class PostGraspScenario(EpisodeTiming):
     goal_position: tuple[float, float, float] | None = None
     goal_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     goal_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    dls_setpoint_leak: float = 0.5
     duration: float = 420.0
     controller_rate_hz: float = 100.0
     monitor_rate_hz: float = 10.0
@@ -161,6 +164,7 @@ class PostGraspScenario(EpisodeTiming):
             check_vector('goal_position', self.goal_position, 3)
         check_vector('goal_offset', self.goal_offset, 3)
         check_vector('goal_rotation_deg', self.goal_rotation_deg, 3)
+        require_non_negative('dls_setpoint_leak', self.dls_setpoint_leak)
         require(self.servicer.payload.kind == 'none', 'servicer.payload.kind',
                 'the scenario adds the held target itself (payload_kind, target)')
         require(self.ctc.model.payload.kind == 'none', 'ctc.model.payload.kind',
@@ -301,7 +305,7 @@ def episode_setup(scenario: PostGraspScenario) -> EpisodeSetup:
                                    setpoint_period=sc.guidance_period),
         guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
                                nominal_joints=tuple(np.deg2rad(Q_M0_DEG).tolist()),
-                               arm_q0=arm_q0),
+                               arm_q0=arm_q0, setpoint_leak=sc.dls_setpoint_leak),
         monitor=MonitorSetup(NAME, sc.thresholds, sc.duration, sc.monitor_dt,
                              sc.guidance_period, sc.min_singular_value, servicer),
     )
