@@ -116,6 +116,13 @@ class DlsGuidance:
             self._setpoint = finite_vector('dls.arm_q0', arm_q0, n).copy()
             self._last_rates = np.zeros(n)
 
+    def sync(self, position: ArrayLike, rate: ArrayLike) -> None:
+        """Take the controller's set-point ``(position, rate)`` as it is now: when another law
+        flies the episode (DAgger labels), the anti-windup must act on the real one."""
+        if self.config.setpoint_leak > 0.0:
+            self._setpoint = np.array(position, dtype=float)
+            self._last_rates = np.array(rate, dtype=float)
+
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
         servicer = self.servicer

@@ -48,6 +48,8 @@ class ExpertLabels(gym.Wrapper):
 
     def _label(self) -> Array:
         env = self.env.unwrapped
+        if hasattr(self._expert, 'sync'):     # the set-point the acting law left
+            self._expert.sync(*env.sim.setpoint())
         rates = self._expert(env.sim.nav_state())
         return (np.asarray(rates) / env.max_joint_rate).astype(np.float32)
 

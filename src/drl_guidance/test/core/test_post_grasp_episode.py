@@ -4,6 +4,7 @@ from dataclasses import replace
 
 import numpy as np
 from drl_guidance.core.selection import build_guidance
+from episode_loop.core.loop import EpisodeSim
 from episode_loop.core.run import run_episode
 from episode_loop.tasks.post_grasp import TASK, PostGraspScenario, Randomisation
 
@@ -32,3 +33,18 @@ def test_with_a_heavy_target_the_set_point_anti_windup_is_what_keeps_the_loop_st
         results[leak] = run_episode(setup, build_guidance(setup.guidance)).verdict
     assert not results[0.0].success
     assert results[scenario.dls_setpoint_leak].success, results
+
+
+def test_synced_to_the_controllers_set_point_the_baseline_labels_what_it_would_command():
+    """DAgger labels: whoever flew the episode so far, the expert's anti-windup acts on the
+    set-point the controller really has."""
+    setup = TASK.setup(TASK.sample(np.random.default_rng(2), Randomisation(),
+                                   PostGraspScenario()))
+    flying, labeller = build_guidance(setup.guidance), build_guidance(setup.guidance)
+    sim = EpisodeSim(setup)
+    for k in range(20):
+        rates = flying(sim.nav_state())
+        if k % 2:                             # the labeller sees only every other step
+            labeller.sync(*sim.setpoint())
+            np.testing.assert_allclose(labeller(sim.nav_state()), rates, rtol=0, atol=1e-12)
+        sim.step(rates)

@@ -69,6 +69,10 @@ class EpisodeSim:
         """Desired ee pose now, world."""
         return self.setup.target.goal(self.target)
 
+    def setpoint(self) -> tuple[Vector, Vector]:
+        """``(position, rate)`` the next guidance segment starts from (rad, rad/s)."""
+        return self._rates.position, self._rates.rate
+
     def nav_state(self) -> NavState:
         """What navigation reports now (the true states through the measurement models)."""
         q, v = self._measure_servicer()

@@ -26,6 +26,11 @@ class RateIntegrator:
         self._period = float(period)
 
     @property
+    def position(self) -> Vector:
+        """The position the next segment starts from, rad."""
+        return self._q.copy()
+
+    @property
     def rate(self) -> Vector:
         """The rate the current segment ends at, rad/s."""
         return self._rate.copy()
