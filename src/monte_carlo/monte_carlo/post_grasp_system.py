@@ -19,7 +19,12 @@ import numpy as np
 from episode_loop.tasks.post_grasp import TASK, PostGraspScenario
 
 from .core.scenario_file import CampaignSpec, RunSpec
-from .motion_sync_system import MotionSyncSystem, guidance_setup, result_columns
+from .motion_sync_system import (
+    SERIES_RATE_HZ,
+    MotionSyncSystem,
+    guidance_setup,
+    result_columns,
+)
 
 
 class PostGraspSystem(MotionSyncSystem):
@@ -64,6 +69,10 @@ class PostGraspSystem(MotionSyncSystem):
             row.update(final_ee_attitude_deg=math.degrees(result['ee_attitude'][-1]),
                        max_joint_angle_deg=math.degrees(joint.max()),
                        final_joint_angle_deg=math.degrees(joint[-1]))
+            if scenario.payload_kind == 'spherical' and 'series' in row:   # Fig. 10
+                step = max(1, round(scenario.monitor_rate_hz / SERIES_RATE_HZ))
+                row['series'].update({key: np.asarray(result[key])[step - 1::step]
+                                      for key in ('ee_attitude', 'joint_angle')})
         return row
 
 

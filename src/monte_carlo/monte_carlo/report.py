@@ -21,7 +21,10 @@ from .figures import plot_envelopes, plot_histograms, plot_success_vs
 #: Series (key in series/*.npz) -> label, scale to the plotted unit, threshold key.
 SERIES = {'along': (r'$e_{p,ax}$ [cm]', 100.0, 'position'),
           'across': (r'$e_{p,tx}$ [cm]', 100.0, 'position'),
-          'attitude': (r'$e_\alpha$ [deg]', 180.0 / math.pi, 'attitude')}
+          'attitude': (r'$e_\alpha$ [deg]', 180.0 / math.pi, 'attitude'),
+          # paper 001's ball joint (Fig. 10): the ee's own attitude error and the joint angle
+          'ee_attitude': (r'$e_{\alpha,ee}$ [deg]', 180.0 / math.pi, 'attitude'),
+          'joint_angle': (r'ball joint [deg]', 180.0 / math.pi, '')}
 
 
 def _floats(rows: list[dict[str, str]], column: str) -> np.ndarray:
