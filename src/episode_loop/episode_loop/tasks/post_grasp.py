@@ -203,6 +203,12 @@ class Randomisation:
     mass: tuple[float, float] | None = None
     residual_spin_deg: float = 0.0
 
+    def __post_init__(self) -> None:
+        if self.mass is not None:
+            check_vector('randomisation.mass', self.mass, 2)
+            require(0.0 < self.mass[0] <= self.mass[1], 'randomisation.mass',
+                    f'expected 0 < low <= high, kg, got {list(self.mass)}')
+
 
 def sample_scenario(rng: np.random.Generator, randomisation: Randomisation | None = None,
                     base: PostGraspScenario | None = None) -> PostGraspScenario:

@@ -30,7 +30,8 @@ def test_the_system_is_installed_and_ships_the_four_cases_and_the_damping_sweep(
      'geometry.mass: must be a positive number, got nan'),
     ({'fixed': {'payload_kind': 'hinge'}}, 'payload_kind'),
     ({'fixed': {'goal_position': [5.0, 0.0, 0.0]}}, 'goal_position'),
-    ({'randomisation': {'mass': [200.0, 10.0]}}, 'randomisation.mass: low'),
+    ({'randomisation': {'mass': [200.0, 10.0]}}, 'randomisation.mass: expected 0 < low'),
+    ({'randomisation': {'mass': [-10.0, 10.0]}}, 'randomisation.mass: expected 0 < low'),
     ({'distributions': {'target.mass': {'dist': 'uniform', 'low': -10.0, 'high': 10.0}}},
      'distributions.target.mass = -10.0'),
 ])
