@@ -1,4 +1,5 @@
-"""One motion-synchronisation episode as ``spacegnc episode`` and ``spacegnc launch`` run it.
+"""One episode as ``spacegnc episode`` and ``spacegnc launch`` run it: motion synchronisation
+(paper 000), or post-grasp reconfiguration (paper 001: ``post_grasp``, or a file of its keys).
 
 ``episode``: in process, with the classical DLS guidance, writing ``ee_errors.png`` and
 ``.csv``; ``launch``: the same scenario as the ROS graph of :mod:`episode_loop.graph`. Both print
@@ -16,28 +17,59 @@ from pathlib import Path
 
 import numpy as np
 from drl_guidance.core.classical import DlsGuidance
+from drl_guidance.core.selection import build_guidance
 from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import EpisodeResult, run_episode
 from episode_loop.graph import EPISODE_NODES, EpisodeGraph, launch_options, write_episode_file
+from episode_loop.tasks import post_grasp
 from episode_loop.tasks.motion_sync import (
     Q_M0_DEG,
     MotionSyncScenario,
     episode_setup,
     sample_scenario,
 )
-from spacegnc_util.core.dataclass_io import load_yaml
+from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml
 
 from .figures import plot_ee_errors
 from .motion_sync_system import check_duration
 
 
-def scenario(args: argparse.Namespace) -> MotionSyncScenario:
+def _post_grasp_file(path: str) -> bool:
+    """A scenario file of the post-grasp task: it names a key only that task has."""
+    data = read_yaml(path, 'scenario')
+    return isinstance(data, dict) and bool(set(data) & POST_GRASP_ONLY)
+
+
+#: Keys of a post-grasp scenario that a motion-synchronisation one lacks.
+POST_GRASP_ONLY = (set(post_grasp.PostGraspScenario.__dataclass_fields__)
+                   - set(MotionSyncScenario.__dataclass_fields__))
+
+
+def post_grasp_scenario(args: argparse.Namespace) -> post_grasp.PostGraspScenario:
+    """Paper 001's case 1 drawn from ``--seed``, or a post-grasp scenario file."""
+    if args.omega_deg is not None:
+        raise ValueError('omega_deg: a post-grasp episode has no target spin')
+    if args.scenario == 'post_grasp':
+        chosen = post_grasp.sample_scenario(np.random.default_rng(args.seed))
+    else:
+        chosen = from_dict(post_grasp.PostGraspScenario, read_yaml(args.scenario, 'scenario'),
+                           Path(args.scenario).name)
+    if args.duration is not None:
+        chosen = replace(chosen, duration=args.duration)
+    check_duration(chosen.duration)
+    return chosen
+
+
+def scenario(args: argparse.Namespace) -> MotionSyncScenario | post_grasp.PostGraspScenario:
     """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
     omega = args.omega_deg
     if args.seed < 0:
         raise ValueError(f'seed: must be an integer >= 0, got {args.seed}')
     if args.duration is not None:
         check_duration(args.duration)
+    if args.scenario == 'post_grasp' or (args.scenario != 'motion_sync'
+                                         and _post_grasp_file(args.scenario)):
+        return post_grasp_scenario(args)
     if args.scenario == 'motion_sync':
         drawn = sample_scenario(np.random.default_rng(args.seed))
         omega = 1.0 if omega is None else omega
@@ -55,21 +87,43 @@ def region(thresholds: Thresholds) -> str:
     return f'{position} / {position} / {thresholds.attitude_deg:g} deg'
 
 
+def setup_of(chosen: MotionSyncScenario | post_grasp.PostGraspScenario):
+    """The episode's sections, by the scenario's task."""
+    if isinstance(chosen, post_grasp.PostGraspScenario):
+        return post_grasp.episode_setup(chosen)
+    return episode_setup(chosen)
+
+
+def _describe(args: argparse.Namespace, chosen) -> tuple[str, str]:
+    """The episode's first line and its figure's title."""
+    joints = np.round(chosen.joint_offsets_deg, 1).tolist()
+    if isinstance(chosen, post_grasp.PostGraspScenario):
+        return (f'post-grasp reconfiguration, classical DLS guidance, {args.scenario} seed '
+                f'{args.seed}: {chosen.target.mass:.1f} kg {chosen.payload_kind} target, goal '
+                f'offset {np.round(chosen.goal_offset, 3).tolist()} m, '
+                f'{np.linalg.norm(chosen.goal_rotation_deg):.1f} deg, joints q_m0 + {joints} deg',
+                f'seed {args.seed}, {chosen.target.mass:.0f} kg {chosen.payload_kind}')
+    return (f'motion synchronisation, classical DLS guidance, {args.scenario} seed {args.seed}: '
+            f'target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
+            f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + {joints} deg, grasp '
+            f'point {np.round(chosen.grasp_point, 3).tolist()} m',
+            f'seed {args.seed}, {chosen.omega_trg_deg:+.1f} deg/s')
+
+
 def episode(args: argparse.Namespace) -> int:
     """Run the episode in process; exit 0 on success, 1 on failure."""
     chosen = scenario(args)
-    print(f'motion synchronisation, classical DLS guidance, {args.scenario} seed {args.seed}: '
-          f'target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
-          f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + '
-          f'{np.round(chosen.joint_offsets_deg, 1).tolist()} deg, grasp point '
-          f'{np.round(chosen.grasp_point, 3).tolist()} m')
+    line, title = _describe(args, chosen)
+    print(line)
+    setup = setup_of(chosen)
+    guidance = (build_guidance(setup.guidance) if isinstance(chosen, post_grasp.PostGraspScenario)
+                else DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
     start = time.perf_counter()
-    result = run_episode(episode_setup(chosen), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    result = run_episode(setup, guidance)
     wall = time.perf_counter() - start
     out = Path(args.out)
     figure = plot_ee_errors(result, out / 'ee_errors.png', chosen.thresholds.position,
-                            chosen.thresholds.attitude_deg,
-                            f'seed {args.seed}, {chosen.omega_trg_deg:+.1f} deg/s')
+                            chosen.thresholds.attitude_deg, title)
     _write_series(result, out / 'ee_errors.csv')
     verdict = result.verdict
     print(f'{result.t[-1]:.1f} s simulated in {wall:.2f} s wall '
@@ -88,7 +142,7 @@ def launch(args: argparse.Namespace) -> int:
     """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
     failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
     chosen = scenario(args)
-    setup = episode_setup(chosen)
+    setup = setup_of(chosen)
     out = Path(args.out)
     if args.write_only:
         print(f'episode file: {write_episode_file(setup, out)}')

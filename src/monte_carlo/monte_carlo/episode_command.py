@@ -32,10 +32,12 @@ def _launch(args: argparse.Namespace) -> int:
 
 def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str) -> None:
     parser.add_argument('scenario', nargs='?', default='motion_sync',
-                        help='motion_sync (randomised, paper 000), a scenario YAML file, or '
-                        '(launch only) docking (paper 004, episode of --seed S)')
+                        help='motion_sync (randomised, paper 000), post_grasp (paper 001, '
+                        'case 1), a scenario YAML file of either, or (launch only) docking '
+                        '(paper 004, episode of --seed S)')
     parser.add_argument('--seed', type=int, default=0,
-                        help='seed of the randomised initial conditions (motion_sync)')
+                        help='seed of the randomised initial conditions (motion_sync, '
+                        'post_grasp)')
     parser.add_argument('--omega-deg', type=float,
                         help="target spin about its major axis, deg/s (default: 1 for "
                         "motion_sync, the file's for a scenario file)")
