@@ -69,6 +69,10 @@ class EpisodeSim:
         """Desired ee pose now, world."""
         return self.setup.target.goal(self.target)
 
+    def setpoint(self) -> tuple[Vector, Vector]:
+        """``(position, rate)`` the next guidance segment starts from (rad, rad/s)."""
+        return self._rates.position, self._rates.rate
+
     def nav_state(self) -> NavState:
         """What navigation reports now (the true states through the measurement models)."""
         q, v = self._measure_servicer()
@@ -111,7 +115,13 @@ class EpisodeSim:
     def _errors(self, goal: pin.SE3) -> PoseErrors:
         q = self.plant.state[0]
         rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
-        return self.task.errors(rotation, self.plant.servicer.ee_placement(q), goal)
+        servicer = self.plant.servicer
+        ee = servicer.ee_placement(q)
+        if servicer.layout.payload_q is None:
+            return self.task.errors(rotation, ee, goal)
+        # A ball-jointed payload: the task may judge the held body's attitude (paper 001).
+        return self.task.errors(rotation, ee, goal,
+                                payload_rotation=servicer.payload_rotation(q))
 
     def smallest_singular_value(self) -> float:
         """Of the true servicer's Generalized Jacobian Matrix."""
