@@ -111,7 +111,8 @@ def register_mc(commands: argparse._SubParsersAction) -> None:
     mc.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
                     help="fix a parameter (dotted, YAML value), e.g. --set 'locks=[{joint: 3}]'"
                     '; replaces its distribution')
-    mc.add_argument('--guidance', help="classical, ppo or a policy file (default: the file's)")
+    mc.add_argument('--guidance', help="classical, classical_aware (told the joints' "
+                    "health), ppo or a policy file (default: the file's)")
     mc.set_defaults(handler=_mc)
 
 

@@ -112,7 +112,8 @@ class MotionSyncSystem:
 
     name = 'motion_sync'
     parameters = ('omega_trg_deg', 'omega_err_deg', 'target_radius', 'grasp_radius',
-                  'base_offset', 'joint_offset_deg', 'locked_joint')
+                  'base_offset', 'joint_offset_deg', 'locked_joint', 'lock_time', 'grasp_y',
+                  'grasp_z')
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'min_singular_value', 'duration')
     backends = ('inproc', 'ros')
@@ -184,6 +185,8 @@ def _row(spec: RunSpec, scenario: MotionSyncScenario, result: Mapping[str, Any])
         'base_offset': float(np.linalg.norm(scenario.base_offset)),
         'joint_offset_deg': float(np.abs(scenario.joint_offsets_deg).max()),
         'locked_joint': ' '.join(str(lock.joint) for lock in scenario.locks),
+        'lock_time': ' '.join(f'{lock.time:g}' for lock in scenario.locks),
+        'grasp_y': scenario.grasp_point[0], 'grasp_z': scenario.grasp_point[1],
         'duration': scenario.duration,
     }
     if 't' not in result:

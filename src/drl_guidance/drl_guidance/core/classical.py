@@ -13,6 +13,12 @@ pull toward the nominal joint angles (the arm is redundant: 7 joints for 6 const
 ``J_m`` is the arm block of the ee Jacobian in base axes: the base is actively held (free-flying),
 so the arm moves the ee relative to a base that stays put. The result is scaled down as a whole,
 direction kept, to the joint-rate limit.
+
+Failure-aware (``failure_aware``, paper 002's classical counterpart): the columns of the joints
+the plant's health reports locked (``NavState.failed_joints``) are removed from ``J_m`` and
+their rates set to zero, so the remaining joints alone solve for the twist (and the null-space
+pull acts on them only). Unaware, the law keeps commanding the locked joint, as the untouched
+policy of paper 002's case (a) does.
 """
 
 from __future__ import annotations
@@ -44,6 +50,7 @@ class DlsConfig:
     :param nullspace_gain: 1/s, pull toward the nominal joint angles.
     :param feedforward: add the goal's motion relative to the base.
     :param model: the kinematic model guidance uses.
+    :param failure_aware: drop the locked joints' columns (see the module docstring).
     """
 
     position_gain: float = 0.15
@@ -53,6 +60,7 @@ class DlsConfig:
     nullspace_gain: float = 0.05
     feedforward: bool = True
     model: ServicerConfig = field(default_factory=ServicerConfig)
+    failure_aware: bool = False
 
     def __post_init__(self) -> None:
         require_positive('dls.position_gain', self.position_gain)
@@ -95,6 +103,11 @@ class DlsGuidance:
         self._damping = self.config.damping ** 2 * np.eye(6)
         self._identity = np.eye(n)
 
+    @property
+    def uses_health(self) -> bool:
+        """Whether it reads ``nav.failed_joints`` (the guidance node then joins the health)."""
+        return self.config.failure_aware
+
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
         servicer = self.servicer
@@ -104,6 +117,9 @@ class DlsGuidance:
         rotation_t = rotation.T
         jac_w = servicer.ee_jacobian(q)[:, servicer.layout.arm_v]
         jac = np.vstack((rotation_t.dot(jac_w[:3]), rotation_t.dot(jac_w[3:])))
+        locked = self._locked_columns(nav) if cfg.failure_aware else []
+        if locked:
+            jac[:, locked] = 0.0      # the DLS then gives them no rate, the others the twist
         twist = np.concatenate((
             cfg.position_gain * rotation_t.dot(nav.goal.translation - ee.translation),
             cfg.attitude_gain * rotation_t.dot(pin.log3(nav.goal.rotation.dot(ee.rotation.T))),
@@ -115,7 +131,18 @@ class DlsGuidance:
         if cfg.nullspace_gain > 0.0:
             null = self._identity - pinv.dot(jac)
             rates += null.dot(cfg.nullspace_gain * (self._nominal - nav.joints))
+        if locked:
+            rates[locked] = 0.0       # the null-space pull's own share on them
         peak = float(np.max(np.abs(rates)))
         if peak > cfg.max_joint_rate:
             rates *= cfg.max_joint_rate / peak
         return rates
+
+    def _locked_columns(self, nav: NavState) -> list[int]:
+        """Column indices of the reported locked joints; a joint the arm lacks is an error
+        (the node counts it as a rejected health message before it gets here)."""
+        n = self.servicer.layout.n_arm
+        for joint in nav.failed_joints:
+            if not 1 <= joint <= n:
+                raise ValueError(f'failed_joints: joint {joint} does not exist (arm has {n})')
+        return [joint - 1 for joint in nav.failed_joints]

@@ -21,19 +21,22 @@ def build_guidance(setup: GuidanceSetup) -> Guidance:
     if setup.kind == 'policy':
         from .policy import PolicyGuidance, load_policy  # torch only where it is used
         return PolicyGuidance(load_policy(setup.policy_file), setup.model)
-    return DlsGuidance(DlsConfig(model=setup.model),
+    return DlsGuidance(DlsConfig(model=setup.model, failure_aware=setup.kind == 'dls_aware'),
                        np.array(setup.nominal_joints) if setup.nominal_joints else None)
 
 
 def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
     """``setup`` with the guidance law named by ``guidance``.
 
-    ``classical`` (damped least squares), ``ppo`` (the policy shipped with the package) or the
+    ``classical`` (damped least squares), ``classical_aware`` (the same without the columns
+    of the joints the plant's health reports locked), ``ppo`` (the policy shipped with the
+    package) or the
     path of a policy file; a policy is loaded here once and checked against the setup's arm
     (its digest, one action per joint, its rate bound), so a bad file fails before any episode.
     """
-    if guidance == 'classical':
-        return replace(setup, kind='dls', policy_file='')
+    if guidance in ('classical', 'classical_aware'):
+        kind = 'dls' if guidance == 'classical' else 'dls_aware'
+        return replace(setup, kind=kind, policy_file='')
     from .policy import SHIPPED_POLICY, check_fit, load_policy
     path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
     check_fit(load_policy(path), setup.model)

@@ -19,14 +19,15 @@ from target_sim.core.setup import TargetSetup
 
 from .pose_errors import Thresholds
 
-GUIDANCE_KINDS = ('dls', 'policy')
+GUIDANCE_KINDS = ('dls', 'dls_aware', 'policy')
 
 
 @dataclass(frozen=True)
 class GuidanceSetup:
     """What the ``guidance`` node needs (the laws themselves live in ``drl_guidance``).
 
-    :param kind: ``dls`` (the classical baseline) or ``policy`` (a learned policy file).
+    :param kind: ``dls`` (the classical baseline), ``dls_aware`` (the same, told the joints'
+        health: paper 002's failure-aware baseline) or ``policy`` (a learned policy file).
     :param policy_file: the policy file of kind ``policy``.
     :param period: guidance sample time, s (papers: 0.3).
     :param model: the kinematic model guidance uses (the controller's, not the plant's).

@@ -73,7 +73,8 @@ class EpisodeSim:
         """What navigation reports now (the true states through the measurement models)."""
         q, v = self._measure_servicer()
         target_pose, target_twist, goal = self._measured_target
-        return NavState(self.t, q, v, goal, goal_twist(target_pose, target_twist, goal))
+        return NavState(self.t, q, v, goal, goal_twist(target_pose, target_twist, goal),
+                        self.plant.failed_joints)
 
     # --- navigation: each true state measured once, as nav_noise measures each message -----
     def _measure_servicer(self) -> tuple[Vector, Vector]:

@@ -20,6 +20,8 @@ class NavState:
     :param v: (6 + n,) base twist in the base frame, joint rates.
     :param goal: desired end-effector pose, world.
     :param goal_twist: (6,) ``[v, w]`` of the goal frame in world axes (rigid with the target).
+    :param failed_joints: arm joints (1-based) the plant's health reports locked; only a
+        failure-aware guidance law reads it (the controller is never told).
     """
 
     t: float
@@ -27,6 +29,7 @@ class NavState:
     v: Vector
     goal: pin.SE3
     goal_twist: Vector
+    failed_joints: tuple[int, ...] = ()
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:

@@ -67,7 +67,8 @@ class MotionSyncScenario:
     :param thresholds: the success region.
     :param servicer: the true servicer (payload, base mode).
     :param ctc: controller gains, limits and model.
-    :param locks: joint failures (paper 002).
+    :param locks: joint failures (paper 002): joint 1..7 locked at its angle at ``time`` s
+        (0: from the start, as in the paper; any time before ``duration``: mid-episode).
     :param navigation: measurement models between the true states and guidance / control.
     :param nav_seed: seed of their noise.
     """
@@ -109,6 +110,13 @@ class MotionSyncScenario:
                'must divide controller_rate_hz')
         _whole('guidance_period', self.guidance_period * self.monitor_rate_hz,
                'must be a whole number of monitor periods')
+        for i, lock in enumerate(self.locks):
+            require(isinstance(lock, JointLock), f'locks[{i}]', f'expected a lock, got {lock!r}')
+            require(lock.joint <= len(Q_M0_DEG), f'locks[{i}].joint',
+                    f'must be an arm joint 1..{len(Q_M0_DEG)}, got {lock.joint}')
+            require(lock.time < self.duration, f'locks[{i}].time',
+                    f'must be before the end of the episode ({self.duration:g} s), '
+                    f'got {lock.time:g}')
         # The graph stops at the duration, the in-process episode at a guidance step: they are
         # one episode only when these coincide.
         _whole('duration', self.duration / self.guidance_period,

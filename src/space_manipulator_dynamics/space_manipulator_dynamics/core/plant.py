@@ -39,7 +39,8 @@ class JointLock:
     time: float = 0.0
 
     def __post_init__(self) -> None:
-        require(isinstance(self.joint, int) and self.joint >= 1, 'lock.joint',
+        require(isinstance(self.joint, int) and not isinstance(self.joint, bool)
+                and self.joint >= 1, 'lock.joint',
                 f'must be a joint number >= 1, got {self.joint!r}')
         require_non_negative('lock.time', self.time)
 
@@ -137,6 +138,15 @@ class ServicerPlant:
     def locked_joints(self) -> tuple[int, ...]:
         """Locked arm joints, 1-based."""
         return tuple(index - self.servicer.layout.arm_v.start + 1 for index in self._locked)
+
+    @property
+    def failed_joints(self) -> tuple[int, ...]:
+        """The joints' health now: those locked and those whose lock is due at ``t`` (their
+        brake bites at the start of the next step), 1-based, in failure order. What
+        ``plant_sim`` publishes with the state of a tick, and what in-process guidance is
+        told, so both compositions learn of a failure at the same tick."""
+        due = tuple(lock.joint for lock in self._pending_locks if lock.time <= self.t + 1e-12)
+        return tuple(dict.fromkeys(self.locked_joints + due))
 
     def lock_joint(self, joint: int) -> None:
         """Brake arm joint ``joint`` (1-based) now, at its current angle."""
