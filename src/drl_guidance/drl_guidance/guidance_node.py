@@ -4,7 +4,9 @@ The guidance law is the episode file's (classical, or a policy file), or the pol
 by the ``policy_file`` parameter; a policy acts with its mean action. Lockstep: at every guidance
 tick k (a multiple of the period) it waits for the navigation states of the servicer and the
 target stamped k, runs the guidance core on them and publishes
-the set-point segment starting at k on ``guidance/setpoint``.
+the set-point segment starting at k on ``guidance/setpoint``. A failure-aware law (its
+``uses_health``: ``classical_aware``) also waits for ``servicer/joint_health`` stamped k and is
+told the locked joints; the others never subscribe to it (the unaware case of paper 002).
 
 Hostile input (``RELIABILITY.md``): an input is parsed first (NaN/Inf, sizes, names are
 counted by kind), then its stamp: older than the next guidance tick, or more than ``horizon``
@@ -36,6 +38,7 @@ from spacegnc_util.ros.conversions import (
 )
 from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.joint_health import failed_joints
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
@@ -72,15 +75,18 @@ class GuidanceNode(GraphNode):
         self._next_ns = 0
         self._horizon_ns = round(params['horizon'] * 1e9)
         self._newest_ns = 0                       # the newest stamp of an input taken
-        self._join = StampJoin(('joints', 'base', 'target', 'goal'))
+        inputs = [('joints', T.NAV_JOINT_STATES,
+                   lambda m, name: joint_state_arrays(m, self._names, name)),
+                  ('base', T.NAV_BASE_ODOM, odometry_arrays),
+                  ('target', T.NAV_TARGET_ODOM, odometry_arrays),
+                  ('goal', T.NAV_GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name))]
+        if getattr(self._guidance, 'uses_health', False):
+            inputs.append(('health', T.JOINT_HEALTH,
+                           lambda m, name: failed_joints(m, self._names, name)))
+        self._join = StampJoin(tuple(key for key, _, _ in inputs))
         self._rejections = self.rejections
         self._setpoint = T.publisher(self, T.SETPOINT)
-        for key, topic, parse in (
-                ('joints', T.NAV_JOINT_STATES,
-                 lambda m, name: joint_state_arrays(m, self._names, name)),
-                ('base', T.NAV_BASE_ODOM, odometry_arrays),
-                ('target', T.NAV_TARGET_ODOM, odometry_arrays),
-                ('goal', T.NAV_GRASP_POSE, lambda m, name: se3_from_pose(m.pose, name))):
+        for key, topic, parse in inputs:
             subscribe_by_stamp(self, topic, self._is_guidance_tick,
                                partial(self._keep, key, topic.name, parse))
 
@@ -112,11 +118,13 @@ class GuidanceNode(GraphNode):
             self._join.drop_before(ns)
             self._serve(ns, *inputs)
 
-    def _serve(self, ns: int, joints: tuple, base: tuple, target: tuple, goal: pin.SE3) -> None:
+    def _serve(self, ns: int, joints: tuple, base: tuple, target: tuple, goal: pin.SE3,
+               health: tuple[int, ...] = ()) -> None:
         (q_arm, v_arm), (base_pose, base_twist), (target_pose, target_twist) = joints, base, target
         t = seconds_from_ns(ns)
         nav = NavState(t, np.concatenate((base_pose, q_arm)), np.concatenate((base_twist, v_arm)),
-                       goal, goal_twist(pin.XYZQUATToSE3(target_pose), target_twist, goal))
+                       goal, goal_twist(pin.XYZQUATToSE3(target_pose), target_twist, goal),
+                       health)
         segment = self._rates.segment(t, self._guidance(nav))
         self._setpoint.publish(segment_msg(ns, self._names, segment.positions,
                                            segment.velocities, segment.accelerations))

@@ -4,7 +4,9 @@ At every sample tick it computes e_pax, e_ptx, e_alpha from the true ee pose, ba
 goal (the errors of the task its section names, as the in-process loop judges them); at every
 check tick the smallest singular value of the GJM. It publishes them on ``episode/status``,
 and when the episode ends (time limit or singular configuration) the verdict, which it also
-writes to ``result_file``.
+writes to ``result_file``. It also listens to ``servicer/joint_health`` at its sample ticks
+(paper 002): the status and the result name each failed joint with the first sample it was
+reported locked (``failures``: ``5@120.00``), as a telemetry ground station would.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from spacegnc_util.ros.conversions import (
 )
 from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.joint_health import failed_joints
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
@@ -72,6 +75,10 @@ class EpisodeMonitorNode(GraphNode):
         self._verdict: Verdict | None = None
         self._rejections = self.rejections
         self._status = T.publisher(self, T.STATUS)
+        self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
+        subscribe_by_stamp(self, T.JOINT_HEALTH,
+                           lambda ns: self._verdict is None and ns % self._sample_ns == 0,
+                           self._on_health)
         for name in params['watch_nodes']:
             T.subscription(
                 self, T.alive(name), lambda _msg: None,
@@ -109,6 +116,22 @@ class EpisodeMonitorNode(GraphNode):
             self._rejections.reject(topic, MessageRejected(
                 'full', f'{topic}: {len(self._join)} ticks wait already'))
         self._run()
+
+    def _on_health(self, msg: DiagnosticArray, ns: int) -> None:
+        try:
+            failed = failed_joints(msg, self._names, T.JOINT_HEALTH.name)
+        except MessageRejected as error:
+            self._rejections.reject(T.JOINT_HEALTH.name, error)
+            return
+        for joint in failed:
+            if joint not in self._failures or ns / 1e9 < self._failures[joint]:
+                self._failures[joint] = seconds_from_ns(ns)
+
+    @property
+    def _failures_text(self) -> str:
+        """``'5@120.00'`` per failed joint, by time ('' when all are healthy)."""
+        return ' '.join(f'{joint}@{t:.2f}' for joint, t in
+                        sorted(self._failures.items(), key=lambda item: item[1]))
 
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
         """A watched node whose liveliness lapses (its process died) ends the episode."""
@@ -150,7 +173,7 @@ class EpisodeMonitorNode(GraphNode):
         self._publish(DiagnosticStatus.OK, 'running', {
             't': t, 'along': errors.along, 'across': errors.across,
             'attitude_deg': math.degrees(errors.attitude), 'inside': inside,
-            'min_singular_value': self._min_sv})
+            'min_singular_value': self._min_sv, 'failures': self._failures_text})
 
     def _finish(self, singular: bool, cause: str = '') -> None:
         """Judge the series; ``cause`` overrides the verdict's (a lost node)."""
@@ -162,7 +185,8 @@ class EpisodeMonitorNode(GraphNode):
         self._verdict = verdict
         summary = {'success': verdict.success, 'first_entry': verdict.first_entry,
                    'longest_inside': verdict.longest_inside, 'cause': verdict.cause,
-                   'min_singular_value': self._min_sv, 'stopped_singular': singular}
+                   'min_singular_value': self._min_sv, 'stopped_singular': singular,
+                   'failures': self._failures_text}
         if self._result_file:       # write then rename: readers never see half a file
             path = Path(self._result_file)
             partial = path.with_name(path.name + '.partial')

@@ -18,6 +18,11 @@ joints' from the URDF (the controller clips to them too), the base's from the ep
 controller section (``max_base_force``, ``max_base_torque``; none without one). A step the core
 refuses (its ``ValueError``: the state is kept) is counted (``rejected.diverged``) and the tick
 runs with the actuators off; the node never dies of its input.
+
+Joint failures (paper 002) are the plant section's ``config.locks`` (joint, time): the brake
+bites unannounced to the controller, and ``servicer/joint_health`` says with every tick's state
+which joints are locked (:mod:`spacegnc_util.ros.joint_health`), for failure-aware guidance and
+the monitor.
 """
 
 from __future__ import annotations
@@ -46,6 +51,7 @@ from spacegnc_util.ros.conversions import (
 )
 from spacegnc_util.ros.episode_file import load_section
 from spacegnc_util.ros.graph_node import GraphNode
+from spacegnc_util.ros.joint_health import joint_health_msg, stamped
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.recorder_gate import recorder_listens
@@ -162,6 +168,8 @@ class PlantSimNode(GraphNode):
         self._joint_states = T.publisher(self, T.JOINT_STATES)
         self._base_odom = T.publisher(self, T.BASE_ODOM)
         self._ee_pose = T.publisher(self, T.EE_POSE)
+        self._joint_health = T.publisher(self, T.JOINT_HEALTH)
+        self._failed: tuple[int, ...] | None = None      # the health last built
         self._clock_ticks = max(1, round(params['clock_period'] * 1e9 / self._dt_ns))
         self._marker_ticks = round(params['marker_period'] * 1e9 / self._dt_ns)
         if self._marker_ticks:
@@ -371,6 +379,12 @@ class PlantSimNode(GraphNode):
         self._joint_states.publish(joint_state_msg(ns, self._names, q[arm_q], v[arm_v]))
         self._base_odom.publish(odometry_msg(ns, 'world', 'base', q[:7], v[:6]))
         self._ee_pose.publish(pose_stamped_msg(ns, 'world', plant.servicer.ee_placement(q)))
+        failed = plant.failed_joints
+        if failed != self._failed:
+            if failed:
+                self.get_logger().warn(f'joints {list(failed)} locked at t = {ns / 1e9:.2f} s')
+            self._failed, self._health = failed, joint_health_msg(self._names, failed)
+        self._joint_health.publish(stamped(self._health, ns))
         if self._marker_ticks and self._tick % self._marker_ticks == 0:
             self._markers.publish(marker_array(ns, 'world', 'servicer', self._visuals.shapes(q),
                                                (0.75, 0.75, 0.8, 1.0)))

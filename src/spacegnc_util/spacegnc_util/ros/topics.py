@@ -55,6 +55,8 @@ JOINT_STATES = Topic('servicer/joint_states', JointState, EPISODE_QOS, 'plant_si
 BASE_ODOM = Topic('servicer/base/odom', Odometry, EPISODE_QOS, 'plant_sim')
 EE_POSE = Topic('servicer/ee/pose', PoseStamped, EPISODE_QOS, 'plant_sim')
 SERVICER_MARKERS = Topic('servicer/markers', MarkerArray, EPISODE_QOS, 'plant_sim')
+#: Each arm joint ok or locked (paper 002), every tick (:mod:`.joint_health`).
+JOINT_HEALTH = Topic('servicer/joint_health', DiagnosticArray, EPISODE_QOS, 'plant_sim')
 TARGET_ODOM = Topic('target/odom', Odometry, EPISODE_QOS, 'target_sim')
 GRASP_POSE = Topic('target/grasp/pose', PoseStamped, EPISODE_QOS, 'target_sim')
 TARGET_MARKERS = Topic('target/markers', MarkerArray, EPISODE_QOS, 'target_sim')
@@ -87,7 +89,8 @@ def alive(node: str) -> Topic:
 
 #: Every topic of one motion-synchronisation episode but the ``alive`` ones, by name.
 EPISODE_TOPICS = {topic.name: topic for topic in (
-    CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, TARGET_ODOM, GRASP_POSE,
+    CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, JOINT_HEALTH, TARGET_ODOM,
+    GRASP_POSE,
     TARGET_MARKERS, NAV_JOINT_STATES, NAV_BASE_ODOM, NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT,
     JOINT_EFFORT, BASE_WRENCH, STATUS)}
 
