@@ -24,7 +24,7 @@ def _mc(args: argparse.Namespace) -> int:
     from .campaign import Options, check_options, load_campaign, run_campaign
     from .core.results import read_rows
 
-    values = dict(_assignment(text) for text in args.set)
+    values = dict(assignment(text) for text in args.set)
     if args.duration is not None:
         values['duration'] = args.duration
     with native_stderr_held():      # urdfdom's lines on a bad servicer.urdf: into the error's
@@ -64,7 +64,7 @@ def _mc(args: argparse.Namespace) -> int:
     return 1 if errors else 0
 
 
-def _assignment(text: str) -> tuple[str, Any]:
+def assignment(text: str) -> tuple[str, Any]:
     """``--set a.b=VALUE`` -> ``('a.b', VALUE as YAML)``."""
     name, sep, value = text.partition('=')
     if not sep or not name:

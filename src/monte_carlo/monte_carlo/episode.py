@@ -15,20 +15,18 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from drl_guidance.core.classical import DlsGuidance
+from drl_guidance.core.selection import build_guidance
+from episode_loop.core.episode_setup import EpisodeSetup
 from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import EpisodeResult, run_episode
 from episode_loop.graph import EPISODE_NODES, EpisodeGraph, launch_options, write_episode_file
-from episode_loop.tasks.motion_sync import (
-    Q_M0_DEG,
-    MotionSyncScenario,
-    episode_setup,
-    sample_scenario,
-)
-from spacegnc_util.core.dataclass_io import load_yaml
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup, sample_scenario
+from spacegnc_util.core.dataclass_io import from_dict, load_yaml, to_dict
 
+from .campaign_command import assignment
+from .core.scenario_file import merge
 from .figures import plot_ee_errors
-from .motion_sync_system import check_duration
+from .motion_sync_system import check_duration, guidance_setup
 
 
 def scenario(args: argparse.Namespace) -> MotionSyncScenario:
@@ -45,8 +43,22 @@ def scenario(args: argparse.Namespace) -> MotionSyncScenario:
         drawn = load_yaml(MotionSyncScenario, args.scenario, 'scenario')
     overrides = {'omega_trg_deg': omega, 'duration': args.duration}
     chosen = replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
+    if args.set:              # --set: scenario fields, e.g. a joint failure (paper 002)
+        sets = dict(assignment(text) for text in args.set)
+        chosen = from_dict(MotionSyncScenario, merge(to_dict(chosen), sets), 'scenario')
     check_duration(chosen.duration)
     return chosen
+
+
+def guided_setup(chosen: MotionSyncScenario, guidance: str) -> EpisodeSetup:
+    """The scenario's setup with ``--guidance`` (a bad policy file is a bad scenario)."""
+    setup = episode_setup(chosen)
+    return replace(setup, guidance=guidance_setup(setup.guidance, guidance))
+
+
+def failures(chosen: MotionSyncScenario) -> str:
+    """``', joint 5 locked at 120 s'`` for the scenario line ('' with no failure)."""
+    return ''.join(f', joint {lock.joint} locked at {lock.time:g} s' for lock in chosen.locks)
 
 
 def region(thresholds: Thresholds) -> str:
@@ -58,13 +70,14 @@ def region(thresholds: Thresholds) -> str:
 def episode(args: argparse.Namespace) -> int:
     """Run the episode in process; exit 0 on success, 1 on failure."""
     chosen = scenario(args)
-    print(f'motion synchronisation, classical DLS guidance, {args.scenario} seed {args.seed}: '
+    setup = guided_setup(chosen, args.guidance)
+    print(f'motion synchronisation, {args.guidance} guidance, {args.scenario} seed {args.seed}: '
           f'target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
           f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + '
           f'{np.round(chosen.joint_offsets_deg, 1).tolist()} deg, grasp point '
-          f'{np.round(chosen.grasp_point, 3).tolist()} m')
+          f'{np.round(chosen.grasp_point, 3).tolist()} m{failures(chosen)}')
     start = time.perf_counter()
-    result = run_episode(episode_setup(chosen), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    result = run_episode(setup, build_guidance(setup.guidance))
     wall = time.perf_counter() - start
     out = Path(args.out)
     figure = plot_ee_errors(result, out / 'ee_errors.png', chosen.thresholds.position,
@@ -88,7 +101,7 @@ def launch(args: argparse.Namespace) -> int:
     """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
     failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
     chosen = scenario(args)
-    setup = episode_setup(chosen)
+    setup = guided_setup(chosen, args.guidance)
     out = Path(args.out)
     if args.write_only:
         print(f'episode file: {write_episode_file(setup, out)}')
@@ -112,6 +125,8 @@ def launch(args: argparse.Namespace) -> int:
     else:
         print(f'verdict: FAILURE ({result["cause"]}): longest stay '
               f'{result["longest_inside"]:.1f} s')
+    if result.get('failures'):
+        print(f'joint failures the monitor saw (joint@s): {result["failures"]}')
     if outcome.lost:
         print(f'lost a node: {outcome.cause}; see the node logs in {out}')
     return outcome.exit_code

@@ -40,13 +40,19 @@ def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str
                         help="target spin about its major axis, deg/s (default: 1 for "
                         "motion_sync, the file's for a scenario file)")
     parser.add_argument('--duration', type=float, help='episode length, s (default 420)')
+    parser.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
+                        help="fix a scenario field (dotted, YAML value), e.g. a joint failure "
+                        "--set 'locks=[{joint: 5, time: 120}]'")
+    parser.add_argument('--guidance', default='classical',
+                        help="classical, classical_aware (told the joints' health), ppo or a "
+                        'policy file (default: classical)')
     parser.add_argument('--out', default=out, help=out_help)
 
 
 def register_episode(commands: argparse._SubParsersAction) -> None:
     """Add ``episode`` to the ``spacegnc`` subcommands."""
     episode = commands.add_parser(
-        'episode', help='one in-process motion-synchronisation episode (classical guidance)')
+        'episode', help='one in-process motion-synchronisation episode')
     _scenario_arguments(episode, 'results/episode', 'folder for ee_errors.png and .csv')
     episode.set_defaults(handler=_episode)
 
