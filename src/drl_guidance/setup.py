@@ -26,6 +26,8 @@ setup(
         'console_scripts': [
             'guidance = drl_guidance.guidance_node:main',
         ],
-        'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register'],
+        'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register',
+                              'joint_failure = drl_guidance.training.command:'
+                              'register_joint_failure'],
     },
 )

@@ -20,6 +20,9 @@ motion-synchronisation task: one ``step`` is one
   ``min_singular_value`` (failure). Success does not end an episode (paper 001: an episode runs
   to the end; success is judged afterwards on the error series).
 - truncated: the time limit (``scenario.duration``); bootstrap on it.
+- ``failure`` (:class:`~drl_guidance.core.failure.FailureDraw`, paper 002): drawn episodes get
+  a locked joint with its chance, and with ``failure.observe`` the observation is (40,), the
+  failed-joint one-hot appended (the plant's health, never the controller's knowledge).
 - ``reset(options={'scenario': MotionSyncScenario})`` pins an episode (campaigns), used as is
   (its own duration included); ``options={'randomisation': Randomisation}`` changes the ranges
   drawn from, for this and the following resets.
@@ -38,7 +41,8 @@ from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisati
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.model import ServicerModel
 
-from .core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE, build_observation
+from .core.failure import FailureDraw
+from .core.observation import MAX_JOINT_RATE, build_observation, observation_size
 from .core.reward import apf_potential, apf_reward
 
 ENV_ID = 'MotionSync-v0'
@@ -51,24 +55,28 @@ class MotionSyncEnv(gym.Env):
     :param duration: episode length of drawn scenarios, s (paper 000: 420).
     :param max_joint_rate: rad/s, the joint rate an action of 1 asks for.
     :param base_scenario: the scenario drawn around (duration replaced by ``duration``).
+    :param failure: joint failures drawn per episode (None: none, paper 000).
     """
 
     metadata = {'render_modes': []}
 
     def __init__(self, randomisation: Randomisation | None = None, duration: float = 420.0,
                  max_joint_rate: float = MAX_JOINT_RATE,
-                 base_scenario: MotionSyncScenario | None = None) -> None:
+                 base_scenario: MotionSyncScenario | None = None,
+                 failure: FailureDraw | None = None) -> None:
         if not max_joint_rate > 0.0:
             raise ValueError(f'max_joint_rate must be > 0, got {max_joint_rate!r}')
         self.randomisation = randomisation or Randomisation()
         self.duration = float(duration)
         self.max_joint_rate = float(max_joint_rate)
+        self.failure = failure
+        self.failure_context = failure is not None and failure.observe
         self.base_scenario = replace(base_scenario or MotionSyncScenario(),
                                      duration=self.duration)
         n_joints = len(ServicerModel(self.base_scenario.ctc.model).joint_names)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (n_joints,), dtype=np.float32)
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (OBSERVATION_SIZE,),
-                                                dtype=np.float32)
+        self.observation_space = gym.spaces.Box(
+            -np.inf, np.inf, (observation_size(self.failure_context),), dtype=np.float32)
         self.sim: EpisodeSim | None = None
         self.scenario: MotionSyncScenario | None = None
         self.servicer: ServicerModel | None = None
@@ -84,6 +92,8 @@ class MotionSyncEnv(gym.Env):
         if scenario is None:
             scenario = TASK.sample(self.np_random, self.randomisation, self.base_scenario)
             scenario = replace(scenario, nav_seed=int(self.np_random.integers(2 ** 31)))
+            if self.failure is not None:
+                scenario = replace(scenario, locks=self.failure.draw(self.np_random))
         elif not isinstance(scenario, MotionSyncScenario):
             raise TypeError(f"options['scenario'] must be a MotionSyncScenario, "
                             f'got {type(scenario).__name__}')
@@ -115,7 +125,8 @@ class MotionSyncEnv(gym.Env):
 
     def _observation(self) -> NDArray[np.float32]:
         return build_observation(self.sim.nav_state(), self.servicer, self.sim.last_rates,
-                                 max_joint_rate=self.max_joint_rate)
+                                 max_joint_rate=self.max_joint_rate,
+                                 failure_context=self.failure_context)
 
     def _info(self, errors: PoseErrors, inside: bool) -> dict[str, Any]:
         return {

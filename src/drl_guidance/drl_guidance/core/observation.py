@@ -32,6 +32,11 @@ Choices the papers leave open:
 - The last desired rates (not in the papers' 26 entries) make the rate integrator's state
   visible: the controller tracks a segment built from them, so the joint rates lag them.
 - Rates are scaled by the action bound, so a saturated action reads +-1.
+
+Failure context (paper 002's first future-work item, ``failure_context=True``): seven more
+entries, ``failed_joint`` 33:40, the one-hot of the joints the plant's health reports locked
+(``NavState.failed_joints``; all zeros when healthy), so a policy can know which joint it lost.
+A policy file says which layout it was trained on (``meta.observation_layout``).
 """
 
 from __future__ import annotations
@@ -77,15 +82,29 @@ OBSERVATION_LAYOUT: tuple[ObservationField, ...] = (
 #: Length of the observation vector.
 OBSERVATION_SIZE = OBSERVATION_LAYOUT[-1].index.stop
 
+#: The failure context appended by ``failure_context=True``: one entry per arm joint.
+FAILURE_FIELD = ObservationField('failed_joint', slice(OBSERVATION_SIZE, OBSERVATION_SIZE + 7),
+                                 '1', 1.0, False)
+
+
+def observation_layout(failure_context: bool = False) -> tuple[ObservationField, ...]:
+    """The blocks of the observation, with or without the failure context."""
+    return (*OBSERVATION_LAYOUT, FAILURE_FIELD) if failure_context else OBSERVATION_LAYOUT
+
+
+def observation_size(failure_context: bool = False) -> int:
+    return observation_layout(failure_context)[-1].index.stop
+
 
 @functools.lru_cache(maxsize=8)
-def observation_scales(max_joint_rate: float = MAX_JOINT_RATE) -> NDArray[np.float64]:
-    """The (33,) divisors of :func:`build_observation` for a joint-rate bound, rad/s.
+def observation_scales(max_joint_rate: float = MAX_JOINT_RATE,
+                       failure_context: bool = False) -> NDArray[np.float64]:
+    """The (33,) (or (40,)) divisors of :func:`build_observation` for a joint-rate bound.
 
     Cached (one bound per env, every step asks): the array is read-only.
     """
-    scales = np.empty(OBSERVATION_SIZE)
-    for block in OBSERVATION_LAYOUT:
+    scales = np.empty(observation_size(failure_context))
+    for block in observation_layout(failure_context):
         scales[block.index] = max_joint_rate if block.rate_scaled else block.scale
     scales.flags.writeable = False
     return scales
@@ -114,14 +133,28 @@ def raw_observation(nav: NavState, servicer: ServicerModel,
     return np.concatenate((q[layout.arm_q] - Q_M0, v[layout.arm_v], in_base.T.ravel(), last))
 
 
+def failure_one_hot(failed_joints: tuple[int, ...], n_joints: int = 7) -> NDArray[np.float64]:
+    """(n,) 1 at each locked joint (1-based), 0 elsewhere; a joint the arm lacks is an error."""
+    one_hot = np.zeros(n_joints)
+    for joint in failed_joints:
+        if not 1 <= joint <= n_joints:
+            raise ValueError(f'failed_joints: joint {joint} does not exist (arm has {n_joints})')
+        one_hot[joint - 1] = 1.0
+    return one_hot
+
+
 def build_observation(nav: NavState, servicer: ServicerModel, last_rates: ArrayLike, *,
-                      max_joint_rate: float = MAX_JOINT_RATE) -> NDArray[np.float32]:
+                      max_joint_rate: float = MAX_JOINT_RATE,
+                      failure_context: bool = False) -> NDArray[np.float32]:
     """The policy's (33,) float32 observation of ``nav``; layout in ``OBSERVATION_LAYOUT``.
 
     :param nav: navigation estimate (the env's, or the guidance node's).
     :param servicer: the guidance's kinematic model (its arm must have 7 joints).
     :param last_rates: (7,) the desired joint rates commanded last, rad/s.
     :param max_joint_rate: rad/s, the action bound, the scale of the rate entries.
+    :param failure_context: append the (7,) one-hot of ``nav.failed_joints`` (40 entries).
     """
-    return (raw_observation(nav, servicer, last_rates)
-            / observation_scales(max_joint_rate)).astype(np.float32)
+    raw = raw_observation(nav, servicer, last_rates)
+    if failure_context:
+        raw = np.concatenate((raw, failure_one_hot(nav.failed_joints)))
+    return (raw / observation_scales(max_joint_rate, failure_context)).astype(np.float32)

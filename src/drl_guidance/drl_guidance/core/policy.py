@@ -42,7 +42,7 @@ from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.core.dataclass_io import check_expansion
 from torch import nn
 
-from .observation import OBSERVATION_LAYOUT, OBSERVATION_SIZE, build_observation
+from .observation import build_observation, observation_layout, observation_size
 
 FORMAT = 'spacegnc-policy/1'
 ACTIVATIONS = {'tanh': nn.Tanh, 'relu': nn.ReLU}
@@ -84,6 +84,11 @@ class Policy:
     @property
     def max_joint_rate(self) -> float:
         return float(self.meta['max_joint_rate'])
+
+    @property
+    def failure_context(self) -> bool:
+        """Trained on the observation with the failed-joint one-hot (paper 002 future work)."""
+        return self.meta['observation_size'] == observation_size(True)
 
     def act(self, observation: NDArray[np.float32]) -> NDArray[np.float64]:
         """The mean action, clipped to [-1, 1]."""
@@ -198,10 +203,11 @@ def _is_int(value: Any) -> bool:
 
 def _check_meta(where: str, meta: dict[str, Any]) -> None:
     """The metadata's own sense: types, ranges, this guidance's observation."""
-    if meta['observation_size'] != OBSERVATION_SIZE:
+    sizes = {observation_size(False): False, observation_size(True): True}
+    if meta['observation_size'] not in sizes:
         raise ValueError(f'{where}: meta.observation_size is {meta["observation_size"]}, '
-                         f'this guidance builds {OBSERVATION_SIZE}')
-    layout = [block.name for block in OBSERVATION_LAYOUT]
+                         f'this guidance builds {" or ".join(map(str, sizes))}')
+    layout = [block.name for block in observation_layout(sizes[meta['observation_size']])]
     if 'observation_layout' in meta and list(meta['observation_layout']) != layout:
         raise ValueError(f'{where}: meta.observation_layout is {meta["observation_layout"]}, '
                          f'this guidance builds {layout}')
@@ -267,9 +273,15 @@ class PolicyGuidance:
         # the simulation (measured 0.23 ms with one thread, 5.6 ms with two on a loaded machine).
         torch.set_num_threads(1)
 
+    @property
+    def uses_health(self) -> bool:
+        """Whether it reads ``nav.failed_joints`` (the guidance node then joins the health)."""
+        return self.policy.failure_context
+
     def __call__(self, nav: NavState) -> NDArray[np.float64]:
         rate = self.policy.max_joint_rate
         observation = build_observation(nav, self.servicer, self.last_rates,
-                                        max_joint_rate=rate)
+                                        max_joint_rate=rate,
+                                        failure_context=self.policy.failure_context)
         self.last_rates = self.policy.act(observation) * rate
         return self.last_rates.copy()

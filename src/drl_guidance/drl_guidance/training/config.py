@@ -17,6 +17,8 @@ from spacegnc_util.core.validation import (
     require_positive,
 )
 
+from ..core.failure import FailureDraw
+
 LR_SCHEDULES = ('constant', 'linear')
 
 
@@ -101,6 +103,11 @@ class TrainConfig:
     :param checkpoint_every: environment steps between checkpoints.
     :param ppo: PPO settings.  :param imitation: the warm start.
     :param randomisation: per-episode ranges (paper 000's by default).
+    :param failure: joint failures drawn per episode (paper 002; chance 0 and no one-hot:
+        paper 000's training).
+    :param init_policy: start the actor from this policy file instead of the warm start
+        (paper 002's transfer learning; a 33-input actor widened to the one-hot gets zero
+        weights on it, so it starts as the policy it came from); '' = no.
     """
 
     steps: int = 60_000
@@ -111,9 +118,17 @@ class TrainConfig:
     ppo: PpoConfig = field(default_factory=PpoConfig)
     imitation: ImitationConfig = field(default_factory=ImitationConfig)
     randomisation: Randomisation = field(default_factory=Randomisation)
+    failure: FailureDraw = field(default_factory=lambda: FailureDraw(chance=0.0, observe=False))
+    init_policy: str = ''
 
     def __post_init__(self) -> None:
         require_non_negative('steps', self.steps)
         require(self.n_envs >= 1, 'n_envs', 'must be >= 1')
         require_positive('episode_duration', self.episode_duration)
         require(self.checkpoint_every >= 1, 'checkpoint_every', 'must be >= 1')
+        require(self.failure.latest < self.episode_duration, 'failure.latest',
+                f'must be before the end of an episode ({self.episode_duration:g} s)')
+
+    @property
+    def draws_failures(self) -> bool:
+        return self.failure.chance > 0.0 or self.failure.observe

@@ -41,8 +41,8 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from tqdm import tqdm
 
-from ..core.observation import MAX_JOINT_RATE, OBSERVATION_LAYOUT, OBSERVATION_SIZE
-from ..core.policy import save_policy
+from ..core.observation import MAX_JOINT_RATE, observation_layout, observation_size
+from ..core.policy import load_policy, save_policy
 from ..env import MotionSyncEnv
 from .config import TrainConfig
 from .curve import plot_training_curve
@@ -106,7 +106,8 @@ def make_venv(config: TrainConfig) -> VecEnv:
     return make_vec_env(
         MotionSyncEnv, n_envs=config.n_envs, seed=config.seed, wrapper_class=ExpertLabels,
         env_kwargs={'randomisation': config.randomisation,
-                    'duration': config.episode_duration},
+                    'duration': config.episode_duration,
+                    'failure': config.failure if config.draws_failures else None},
         monitor_kwargs={'info_keywords': ('inside',)},
         vec_env_cls=SubprocVecEnv if config.n_envs > 1 else DummyVecEnv)
 
@@ -122,6 +123,37 @@ def new_model(config: TrainConfig, venv: VecEnv) -> PPO:
         vf_coef=ppo.vf_coef, max_grad_norm=ppo.max_grad_norm, seed=config.seed, verbose=0,
         policy_kwargs={'net_arch': {'pi': list(ppo.hidden), 'vf': list(ppo.hidden)},
                        'activation_fn': torch.nn.Tanh, 'log_std_init': ppo.log_std_init})
+
+
+def _resolve_policy(path: str | Path) -> Path:
+    """``ppo``: the shipped policy; else the path."""
+    from ..core.policy import SHIPPED_POLICY
+    return SHIPPED_POLICY if str(path) == 'ppo' else Path(path)
+
+
+def init_from_policy(model: PPO, path: str | Path) -> None:
+    """Give ``model``'s actor the weights of a policy file (paper 002's transfer learning).
+
+    The first layer's input columns the file lacks (the failed-joint one-hot of a 33-input
+    policy widened to 40) get zero weights, so the actor starts as the policy it came from;
+    the critic and the log-std are the new model's.
+    """
+    policy = load_policy(_resolve_policy(path))
+    state = model.policy.state_dict()
+    for name, tensor in policy.actor.state_dict().items():
+        key = 'mlp_extractor.' + name if name.startswith('policy_net.') else name
+        target = state[key]
+        if target.shape == tensor.shape:
+            state[key] = tensor.clone()
+        elif name == 'policy_net.0.weight' and target.shape[0] == tensor.shape[0] \
+                and target.shape[1] > tensor.shape[1]:
+            widened = torch.zeros_like(target)
+            widened[:, :tensor.shape[1]] = tensor
+            state[key] = widened
+        else:
+            raise ValueError(f'init_policy {path}: {name} is {list(tensor.shape)}, this run '
+                             f'builds {list(target.shape)}')
+    model.policy.load_state_dict(state)
 
 
 class TrainingLog(BaseCallback):
@@ -290,8 +322,10 @@ class TrainingRun:
         state = model.policy.state_dict()
         actor = {key.removeprefix('mlp_extractor.'): value for key, value in state.items()
                  if key.startswith(('mlp_extractor.policy_net.', 'action_net.'))}
+        cfg = self.config
         provenance = {
-            'trained_by': 'spacegnc train motion_sync',
+            'trained_by': ('spacegnc train joint_failure' if cfg.draws_failures
+                           else 'spacegnc train motion_sync'),
             'seed': self.config.seed,
             'ppo_timesteps': int(model.num_timesteps),
             'ppo_episodes': episodes,
@@ -301,11 +335,15 @@ class TrainingRun:
                          'torch': str(torch.__version__)},
             'config': to_dict(self.config),
         }
-        meta = {'observation_size': OBSERVATION_SIZE,
+        if cfg.init_policy:
+            provenance['init_policy_digest'] = load_policy(
+                _resolve_policy(cfg.init_policy)).meta['digest']
+        context = cfg.draws_failures and cfg.failure.observe
+        meta = {'observation_size': observation_size(context),
                 'action_size': int(model.action_space.shape[0]),
                 'hidden': list(self.config.ppo.hidden), 'activation': 'tanh',
                 'max_joint_rate': MAX_JOINT_RATE,
-                'observation_layout': [block.name for block in OBSERVATION_LAYOUT],
+                'observation_layout': [block.name for block in observation_layout(context)],
                 **provenance}
         path = save_policy(self.out / 'policy.pt', actor, meta)
         digest = torch.load(path, weights_only=True)['meta']['digest']
@@ -353,6 +391,10 @@ def train(config: TrainConfig, out: Path, resume: bool = False) -> Path:
             wall_before = float(_read_meta(out / 'warm_start.json', ('wall_s',))['wall_s'])
             run.truncate_progress(0)
             print('resuming after the warm start')
+        elif config.init_policy:
+            run.truncate_progress(0)
+            init_from_policy(model, config.init_policy)
+            wall_before = 0.0
         else:
             run.truncate_progress(0)
             wall_before = run.warm_start(model, venv) if config.imitation.rounds else 0.0
