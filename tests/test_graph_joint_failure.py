@@ -21,3 +21,34 @@ def test_a_failure_at_120_s_gives_the_in_process_episode_in_the_graph(tmp_path):
     assert_same_episode(outcome, reference, samples=1260)
     assert outcome.result['failures'] == '5@120.00'
     assert 'joints [5] locked at t = 120.00 s' in outcome.logs['plant_sim']
+
+
+def test_a_health_message_naming_an_unknown_joint_is_rejected_and_counted(tmp_path):
+    """The failure-aware guidance node refuses a health message naming a joint the arm lacks,
+    or with a level that is neither OK nor ERROR; counted by kind, never served."""
+    from drl_guidance.guidance_node import GuidanceNode
+    from episode_loop.graph import write_episode_file
+    from fuzz import Bench, GateReport, params
+    from space_manipulator_dynamics.core.model import ServicerModel
+    from spacegnc_util.ros import topics as T
+    from spacegnc_util.ros.joint_health import joint_health_msg, stamped
+
+    setup = episode_setup(near_goal())
+    aware = replace(setup, guidance=select_guidance(setup.guidance, 'classical_aware'))
+    names = ServicerModel(near_goal().servicer).joint_names
+    bench = Bench()
+    try:
+        node = bench.add(GuidanceNode(context=bench.context, parameter_overrides=params(
+            episode_file=str(write_episode_file(aware, tmp_path)))))
+        unknown = joint_health_msg(names, (5,))
+        unknown.status[4].name = 'joint8'
+        stale = joint_health_msg(names, ())
+        stale.status[0].level = b'\x03'
+        report = GateReport('guidance')
+        for msg in (unknown, stale, joint_health_msg(names, (5,))):
+            bench.deliver(report, node, T.JOINT_HEALTH, stamped(msg, 0))
+        assert not report.failures, report.failures
+        assert node.rejections.by_topic == {(T.JOINT_HEALTH.name, 'names'): 1,
+                                            (T.JOINT_HEALTH.name, 'level'): 1}
+    finally:
+        bench.close()
