@@ -27,6 +27,8 @@ setup(
             'guidance = drl_guidance.guidance_node:main',
         ],
         'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register',
-                              'post_grasp = drl_guidance.training.command:register_post_grasp'],
+                              'post_grasp = drl_guidance.training.command:register_post_grasp',
+                              'joint_failure = drl_guidance.training.command:'
+                              'register_joint_failure'],
     },
 )

@@ -16,22 +16,22 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from drl_guidance.core.classical import DlsGuidance
 from drl_guidance.core.selection import build_guidance
+from episode_loop.core.episode_setup import EpisodeSetup
 from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import EpisodeResult, run_episode
 from episode_loop.graph import EPISODE_NODES, EpisodeGraph, launch_options, write_episode_file
 from episode_loop.tasks import post_grasp
-from episode_loop.tasks.motion_sync import (
-    Q_M0_DEG,
-    MotionSyncScenario,
-    episode_setup,
-    sample_scenario,
-)
-from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml
+from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup, sample_scenario
+from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml, to_dict
 
+from .campaign_command import assignment
+from .core.scenario_file import merge
 from .figures import plot_ee_errors
-from .motion_sync_system import check_duration
+from .motion_sync_system import check_duration, guidance_setup
+
+#: The scenario of either task ``spacegnc episode`` runs.
+Scenario = MotionSyncScenario | post_grasp.PostGraspScenario
 
 
 def _post_grasp_file(path: str) -> bool:
@@ -56,11 +56,10 @@ def post_grasp_scenario(args: argparse.Namespace) -> post_grasp.PostGraspScenari
                            Path(args.scenario).name)
     if args.duration is not None:
         chosen = replace(chosen, duration=args.duration)
-    check_duration(chosen.duration)
-    return chosen
+    return with_sets(chosen, args)
 
 
-def scenario(args: argparse.Namespace) -> MotionSyncScenario | post_grasp.PostGraspScenario:
+def scenario(args: argparse.Namespace) -> Scenario:
     """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
     omega = args.omega_deg
     if args.seed < 0:
@@ -77,8 +76,28 @@ def scenario(args: argparse.Namespace) -> MotionSyncScenario | post_grasp.PostGr
         drawn = load_yaml(MotionSyncScenario, args.scenario, 'scenario')
     overrides = {'omega_trg_deg': omega, 'duration': args.duration}
     chosen = replace(drawn, **{k: v for k, v in overrides.items() if v is not None})
+    return with_sets(chosen, args)
+
+
+def with_sets(chosen: Scenario, args: argparse.Namespace) -> Scenario:
+    """``--set`` NAME=VALUE over the scenario's fields (e.g. a joint failure, paper 002)."""
+    if args.set:
+        sets = dict(assignment(text) for text in args.set)
+        chosen = from_dict(type(chosen), merge(to_dict(chosen), sets), 'scenario')
     check_duration(chosen.duration)
     return chosen
+
+
+def guided_setup(chosen: Scenario, guidance: str) -> EpisodeSetup:
+    """The scenario's setup with ``--guidance`` (a bad policy file is a bad scenario)."""
+    setup = setup_of(chosen)
+    return replace(setup, guidance=guidance_setup(setup.guidance, guidance))
+
+
+def failures(chosen: Scenario) -> str:
+    """``', joint 5 locked at 120 s'`` for the scenario line ('' with no failure)."""
+    return ''.join(f', joint {lock.joint} locked at {lock.time:g} s'
+                   for lock in getattr(chosen, 'locks', ()))
 
 
 def region(thresholds: Thresholds) -> str:
@@ -87,7 +106,7 @@ def region(thresholds: Thresholds) -> str:
     return f'{position} / {position} / {thresholds.attitude_deg:g} deg'
 
 
-def setup_of(chosen: MotionSyncScenario | post_grasp.PostGraspScenario):
+def setup_of(chosen: Scenario) -> EpisodeSetup:
     """The episode's sections, by the scenario's task."""
     if isinstance(chosen, post_grasp.PostGraspScenario):
         return post_grasp.episode_setup(chosen)
@@ -98,15 +117,15 @@ def _describe(args: argparse.Namespace, chosen) -> tuple[str, str]:
     """The episode's first line and its figure's title."""
     joints = np.round(chosen.joint_offsets_deg, 1).tolist()
     if isinstance(chosen, post_grasp.PostGraspScenario):
-        return (f'post-grasp reconfiguration, classical DLS guidance, {args.scenario} seed '
+        return (f'post-grasp reconfiguration, {args.guidance} guidance, {args.scenario} seed '
                 f'{args.seed}: {chosen.target.mass:.1f} kg {chosen.payload_kind} target, goal '
                 f'offset {np.round(chosen.goal_offset, 3).tolist()} m, '
                 f'{np.linalg.norm(chosen.goal_rotation_deg):.1f} deg, joints q_m0 + {joints} deg',
                 f'seed {args.seed}, {chosen.target.mass:.0f} kg {chosen.payload_kind}')
-    return (f'motion synchronisation, classical DLS guidance, {args.scenario} seed {args.seed}: '
-            f'target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
+    return (f'motion synchronisation, {args.guidance} guidance, {args.scenario} seed '
+            f'{args.seed}: target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
             f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + {joints} deg, grasp '
-            f'point {np.round(chosen.grasp_point, 3).tolist()} m',
+            f'point {np.round(chosen.grasp_point, 3).tolist()} m{failures(chosen)}',
             f'seed {args.seed}, {chosen.omega_trg_deg:+.1f} deg/s')
 
 
@@ -115,11 +134,9 @@ def episode(args: argparse.Namespace) -> int:
     chosen = scenario(args)
     line, title = _describe(args, chosen)
     print(line)
-    setup = setup_of(chosen)
-    guidance = (build_guidance(setup.guidance) if isinstance(chosen, post_grasp.PostGraspScenario)
-                else DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+    setup = guided_setup(chosen, args.guidance)
     start = time.perf_counter()
-    result = run_episode(setup, guidance)
+    result = run_episode(setup, build_guidance(setup.guidance))
     wall = time.perf_counter() - start
     out = Path(args.out)
     figure = plot_ee_errors(result, out / 'ee_errors.png', chosen.thresholds.position,
@@ -142,7 +159,7 @@ def launch(args: argparse.Namespace) -> int:
     """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
     failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
     chosen = scenario(args)
-    setup = setup_of(chosen)
+    setup = guided_setup(chosen, args.guidance)
     out = Path(args.out)
     if args.write_only:
         print(f'episode file: {write_episode_file(setup, out)}')
@@ -166,6 +183,8 @@ def launch(args: argparse.Namespace) -> int:
     else:
         print(f'verdict: FAILURE ({result["cause"]}): longest stay '
               f'{result["longest_inside"]:.1f} s')
+    if result.get('failures'):
+        print(f'joint failures the monitor saw (joint@s): {result["failures"]}')
     if outcome.lost:
         print(f'lost a node: {outcome.cause}; see the node logs in {out}')
     return outcome.exit_code

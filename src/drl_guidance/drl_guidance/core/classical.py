@@ -21,6 +21,12 @@ ahead, its position error builds torque that overshoots, and the pose loop oscil
 then keeps the set-point it commanded (the controller's integration, replayed from ``arm_q0``)
 and subtracts ``k_leak (q_sp - q)``, so the set-point stays near the measured joints. It needs
 no model of the target. ``setpoint_leak = 0`` is the plain law above.
+
+Failure-aware (``failure_aware``, paper 002's classical counterpart): the columns of the joints
+the plant's health reports locked (``NavState.failed_joints``) are removed from ``J_m`` and
+their rates set to zero, so the remaining joints alone solve for the twist (and the null-space
+pull acts on them only). Unaware, the law keeps commanding the locked joint, as the untouched
+policy of paper 002's case (a) does.
 """
 
 from __future__ import annotations
@@ -55,6 +61,7 @@ class DlsConfig:
     :param setpoint_leak: 1/s, pull of the commanded set-point toward the measured joints
         (anti-windup, see the module docstring; 0: off).
     :param model: the kinematic model guidance uses.
+    :param failure_aware: drop the locked joints' columns (see the module docstring).
     """
 
     position_gain: float = 0.15
@@ -65,6 +72,7 @@ class DlsConfig:
     feedforward: bool = True
     setpoint_leak: float = 0.0
     model: ServicerConfig = field(default_factory=ServicerConfig)
+    failure_aware: bool = False
 
     def __post_init__(self) -> None:
         require_positive('dls.position_gain', self.position_gain)
@@ -123,6 +131,11 @@ class DlsGuidance:
             self._setpoint = np.array(position, dtype=float)
             self._last_rates = np.array(rate, dtype=float)
 
+    @property
+    def uses_health(self) -> bool:
+        """Whether it reads ``nav.failed_joints`` (the guidance node then joins the health)."""
+        return self.config.failure_aware
+
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
         servicer = self.servicer
@@ -132,6 +145,9 @@ class DlsGuidance:
         rotation_t = rotation.T
         jac_w = servicer.ee_jacobian(q)[:, servicer.layout.arm_v]
         jac = np.vstack((rotation_t.dot(jac_w[:3]), rotation_t.dot(jac_w[3:])))
+        locked = self._locked_columns(nav) if cfg.failure_aware else []
+        if locked:
+            jac[:, locked] = 0.0      # the DLS then gives them no rate, the others the twist
         twist = np.concatenate((
             cfg.position_gain * rotation_t.dot(nav.goal.translation - ee.translation),
             cfg.attitude_gain * rotation_t.dot(pin.log3(nav.goal.rotation.dot(ee.rotation.T))),
@@ -145,6 +161,8 @@ class DlsGuidance:
             rates += null.dot(cfg.nullspace_gain * (self._nominal - nav.joints))
         if cfg.setpoint_leak > 0.0:
             rates -= cfg.setpoint_leak * (self._setpoint - nav.joints)
+        if locked:
+            rates[locked] = 0.0       # the null-space pull's and the leak's share on them
         peak = float(np.max(np.abs(rates)))
         if peak > cfg.max_joint_rate:
             rates *= cfg.max_joint_rate / peak
@@ -154,3 +172,12 @@ class DlsGuidance:
             self._setpoint = self._setpoint + 0.5 * self._period * (self._last_rates + rates)
             self._last_rates = rates.copy()
         return rates
+
+    def _locked_columns(self, nav: NavState) -> list[int]:
+        """Column indices of the reported locked joints; a joint the arm lacks is an error
+        (the node counts it as a rejected health message before it gets here)."""
+        n = self.servicer.layout.n_arm
+        for joint in nav.failed_joints:
+            if not 1 <= joint <= n:
+                raise ValueError(f'failed_joints: joint {joint} does not exist (arm has {n})')
+        return [joint - 1 for joint in nav.failed_joints]

@@ -58,7 +58,8 @@ class MotionSyncScenario(EpisodeTiming):
     :param thresholds: the success region.
     :param servicer: the true servicer (payload, base mode).
     :param ctc: controller gains, limits and model.
-    :param locks: joint failures (paper 002).
+    :param locks: joint failures (paper 002): joint 1..7 locked at its angle at ``time`` s
+        (0: from the start, as in the paper; any time before ``duration``: mid-episode).
     :param navigation: measurement models between the true states and guidance / control.
     :param nav_seed: seed of their noise.
     """
@@ -94,6 +95,13 @@ class MotionSyncScenario(EpisodeTiming):
         require_positive('target_distance', self.target_distance)
         require(self.standoff >= 0.0, 'standoff', 'must be >= 0')
         self.check_timing()
+        for i, lock in enumerate(self.locks):
+            require(isinstance(lock, JointLock), f'locks[{i}]', f'expected a lock, got {lock!r}')
+            require(lock.joint <= len(Q_M0_DEG), f'locks[{i}].joint',
+                    f'must be an arm joint 1..{len(Q_M0_DEG)}, got {lock.joint}')
+            require(lock.time < self.duration, f'locks[{i}].time',
+                    f'must be before the end of the episode ({self.duration:g} s), '
+                    f'got {lock.time:g}')
 
 
 @dataclass(frozen=True)

@@ -59,6 +59,8 @@ EE_POSE = Topic('servicer/ee/pose', PoseStamped, EPISODE_QOS, 'plant_sim')
 #: the joint's quaternion) and its rate; only from a plant with a ball joint.
 PAYLOAD_ODOM = Topic('servicer/payload/odom', Odometry, EPISODE_QOS, 'plant_sim')
 SERVICER_MARKERS = Topic('servicer/markers', MarkerArray, EPISODE_QOS, 'plant_sim')
+#: Each arm joint ok or locked (paper 002), every tick (:mod:`.joint_health`).
+JOINT_HEALTH = Topic('servicer/joint_health', DiagnosticArray, EPISODE_QOS, 'plant_sim')
 TARGET_ODOM = Topic('target/odom', Odometry, EPISODE_QOS, 'target_sim')
 GRASP_POSE = Topic('target/grasp/pose', PoseStamped, EPISODE_QOS, 'target_sim')
 TARGET_MARKERS = Topic('target/markers', MarkerArray, EPISODE_QOS, 'target_sim')
@@ -99,9 +101,10 @@ def alive(node: str) -> Topic:
 
 #: Every topic of one episode but the ``alive`` ones, by name (``PAYLOAD_ODOM``: paper 001's).
 EPISODE_TOPICS = {topic.name: topic for topic in (
-    CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, TARGET_ODOM, GRASP_POSE,
-    TARGET_MARKERS, TF, TF_STATIC, ROBOT_DESCRIPTION, NAV_JOINT_STATES, NAV_BASE_ODOM,
-    NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT, JOINT_EFFORT, BASE_WRENCH, STATUS, PAYLOAD_ODOM)}
+    CLOCK, JOINT_STATES, BASE_ODOM, EE_POSE, SERVICER_MARKERS, JOINT_HEALTH, TARGET_ODOM,
+    GRASP_POSE, TARGET_MARKERS, TF, TF_STATIC, ROBOT_DESCRIPTION, NAV_JOINT_STATES,
+    NAV_BASE_ODOM, NAV_TARGET_ODOM, NAV_GRASP_POSE, SETPOINT, JOINT_EFFORT, BASE_WRENCH, STATUS,
+    PAYLOAD_ODOM)}
 
 
 def publisher(node: Node, topic: Topic, **kwargs: Any) -> Publisher:
