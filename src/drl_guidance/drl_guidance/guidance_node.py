@@ -1,7 +1,8 @@
 """guidance: desired arm joint rates every guidance period, as controller set-point segments.
 
 The guidance law is the episode file's (classical, or a policy file), or the policy file named
-by the ``policy_file`` parameter; a policy acts with its mean action. Lockstep: at every guidance
+by the ``policy_file`` parameter; a policy acts with its mean action (an ``.onnx`` export with
+onnxruntime, and then the node never imports torch). Lockstep: at every guidance
 tick k (a multiple of the period) it waits for the navigation states of the servicer and the
 target stamped k, runs the guidance core on them and publishes
 the set-point segment starting at k on ``guidance/setpoint``.
@@ -47,7 +48,8 @@ from .core.selection import build_guidance, select_guidance
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
     Param('policy_file', '', "act with this policy file instead of the episode file's "
-          "guidance law ('ppo': the policy shipped with drl_guidance; '': keep it)"),
+          "guidance law ('ppo': the policy shipped with drl_guidance; a .onnx file: served by "
+          "onnxruntime, torch not imported; '': keep it)"),
     Param('horizon', 1.0, 'inputs stamped more than this many sim seconds after the next '
           'guidance tick are rejected: nothing of the graph is that far ahead', 0.0, 100.0),
 )

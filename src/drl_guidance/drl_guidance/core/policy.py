@@ -5,7 +5,8 @@ pickled code runs on load)::
 
     {'format': 'spacegnc-policy/1',
      'meta': {'observation_size': 33, 'action_size': 7, 'hidden': [300, 300, 300],
-              'activation': 'tanh', 'max_joint_rate': 0.06, ...provenance...,
+              'activation': 'tanh', 'max_joint_rate': 0.06, ['output': 'tanh',]
+              ...provenance...,
               'digest': 'sha256:<hex>'},
      'actor': {<state_dict of ActorNetwork>}}
 
@@ -17,38 +18,44 @@ the policy fits the task (:func:`check_fit`: the observation it was trained on, 
 arm joint, a joint-rate bound within the arm's velocity limits).
 
 Only the actor's mean is kept: deployment acts with the mean action (paper 000), so the
-Gaussian's log-std and the critic stay in the training checkpoints. ``PolicyGuidance`` wraps a
-loaded policy into the same ``NavState -> joint rates`` callable as the classical baseline, so the
-in-process runner, the Gymnasium env and the guidance node all feed it the one observation of
+Gaussian's log-std and the critic stay in the training checkpoints (``meta.output: tanh`` for
+an actor imported from SAC or TD3, whose deterministic action is tanh of its last layer). The
+metadata checks, the fit and ``PolicyGuidance`` are torch-free, in :mod:`.policy_check`, shared
+with the ONNX runtime (:mod:`.onnx_policy`). ``PolicyGuidance`` wraps a loaded policy into the
+same ``NavState -> joint rates`` callable as the classical baseline, so the in-process runner,
+the Gymnasium env and the guidance node all feed it the one observation of
 :func:`~drl_guidance.core.observation.build_observation`.
 """
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
-from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
-from space_manipulator_dynamics.core.config import ServicerConfig
-from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.core.dataclass_io import check_expansion
 from torch import nn
 
-from .observation import OBSERVATION_LAYOUT, OBSERVATION_SIZE, build_observation
+from .policy_check import (
+    MAX_HIDDEN,
+    SHIPPED_POLICY,
+    LoadedPolicy,
+    PolicyGuidance,
+    check_fit,
+    check_meta,
+    read_once_per_version,
+)
+
+__all__ = ['FORMAT', 'MAX_HIDDEN', 'SHIPPED_POLICY', 'ActorNetwork', 'Policy', 'PolicyGuidance',
+           'check_fit', 'load_policy', 'policy_digest', 'save_policy']
 
 FORMAT = 'spacegnc-policy/1'
 ACTIVATIONS = {'tanh': nn.Tanh, 'relu': nn.ReLU}
-
-#: The PPO policy shipped with the package (``guidance: ppo``).
-SHIPPED_POLICY = Path(__file__).resolve().parents[1] / 'policies' / 'motion_sync_ppo.pt'
 
 
 class ActorNetwork(nn.Module):
@@ -59,7 +66,7 @@ class ActorNetwork(nn.Module):
     """
 
     def __init__(self, observation_size: int, action_size: int, hidden: list[int],
-                 activation: str = 'tanh') -> None:
+                 activation: str = 'tanh', output: str = 'linear') -> None:
         super().__init__()
         layers: list[nn.Module] = []
         width = observation_size
@@ -68,28 +75,27 @@ class ActorNetwork(nn.Module):
             width = size
         self.policy_net = nn.Sequential(*layers)
         self.action_net = nn.Linear(width, action_size)
+        # SAC's and TD3's deterministic actions are tanh of the last layer (``meta.output``);
+        # PPO's is the layer itself. No weights, so the state_dict is the same either way.
+        self.squash = nn.Tanh() if output == 'tanh' else nn.Identity()
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
-        return self.action_net(self.policy_net(observation))
+        return self.squash(self.action_net(self.policy_net(observation)))
 
 
 @dataclass(frozen=True)
-class Policy:
-    """A loaded policy: the actor in eval mode and the file's metadata."""
+class Policy(LoadedPolicy):
+    """A loaded policy file: the actor in eval mode and the file's metadata."""
 
     actor: ActorNetwork
-    meta: dict[str, Any]
-    path: Path
 
-    @property
-    def max_joint_rate(self) -> float:
-        return float(self.meta['max_joint_rate'])
-
-    def act(self, observation: NDArray[np.float32]) -> NDArray[np.float64]:
-        """The mean action, clipped to [-1, 1]."""
+    def mean(self, observation: NDArray[np.float32]) -> NDArray[np.float32]:
         with torch.no_grad():
-            mean = self.actor(torch.as_tensor(observation, dtype=torch.float32)[None])[0]
-        return np.clip(mean.numpy().astype(np.float64), -1.0, 1.0)
+            return self.actor(torch.as_tensor(observation, dtype=torch.float32)[None])[0].numpy()
+
+    def single_threaded(self) -> None:
+        """Act on one thread (torch's intra-op pool is process-wide)."""
+        torch.set_num_threads(1)
 
 
 def policy_digest(meta: dict[str, Any], actor_state: dict[str, torch.Tensor]) -> str:
@@ -119,26 +125,10 @@ def save_policy(path: Path, actor_state: dict[str, torch.Tensor], meta: dict[str
     return path
 
 
-def load_policy(path: str | Path) -> Policy:
+@read_once_per_version
+def load_policy(path: Path) -> Policy:
     """Read and check a policy file; a bad one raises one ValueError naming what is wrong.
-
-    Read once per file version: campaigns build a guidance per episode, and ``select_guidance``
-    checks the file before the node or the campaign builds from it.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f'policy_file {path}: no such file')
-    stat = path.stat()
-    return _read_policy(path, stat.st_ino, stat.st_mtime_ns, stat.st_size)
-
-
-#: The widest hidden layer a policy file may ask for (the shipped one is 300 wide).
-MAX_HIDDEN = 4096
-
-
-@functools.lru_cache(maxsize=8)
-def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
-    """``load_policy`` of one version of the file (the stat fields are the cache key)."""
+    Read once per file version (:func:`.policy_check.read_once_per_version`)."""
     where = f'policy_file {path}'
     try:
         data = torch.load(path, map_location='cpu', weights_only=True)
@@ -165,11 +155,8 @@ def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     if meta['digest'] != digest:
         raise ValueError(f'{where}: meta.digest does not match the weights and metadata '
                          '(the file is damaged or was edited)')
-    for key in ('observation_size', 'action_size', 'hidden', 'activation', 'max_joint_rate'):
-        if key not in meta:
-            raise ValueError(f'{where}: meta.{key} is missing')
     try:
-        _check_meta(where, meta)
+        check_meta(where, meta)
     except (TypeError, RuntimeError) as exc:    # a list where a name goes, a tensor of many
         raise ValueError(f'{where}: meta holds a value of the wrong kind ({exc})') from None
     hidden = [int(h) for h in meta['hidden']]
@@ -183,44 +170,13 @@ def _read_policy(path: Path, _inode: int, _mtime_ns: int, _size: int) -> Policy:
     if not all(torch.isfinite(t).all() for t in state.values()):
         raise ValueError(f'{where}: actor weights hold NaN or Inf')
     actor = ActorNetwork(int(meta['observation_size']), int(meta['action_size']), hidden,
-                         meta['activation'])
+                         meta['activation'], meta.get('output', 'linear'))
     try:
         actor.load_state_dict(state)
     except RuntimeError as exc:
         raise ValueError(f'{where}: actor weights do not fit meta.hidden '
                          f'{meta["hidden"]}: {str(exc).splitlines()[0]}') from None
-    return Policy(actor.eval(), meta, path)
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _check_meta(where: str, meta: dict[str, Any]) -> None:
-    """The metadata's own sense: types, ranges, this guidance's observation."""
-    if meta['observation_size'] != OBSERVATION_SIZE:
-        raise ValueError(f'{where}: meta.observation_size is {meta["observation_size"]}, '
-                         f'this guidance builds {OBSERVATION_SIZE}')
-    layout = [block.name for block in OBSERVATION_LAYOUT]
-    if 'observation_layout' in meta and list(meta['observation_layout']) != layout:
-        raise ValueError(f'{where}: meta.observation_layout is {meta["observation_layout"]}, '
-                         f'this guidance builds {layout}')
-    if not _is_int(meta['action_size']) or meta['action_size'] < 1:
-        raise ValueError(f'{where}: meta.action_size must be an integer >= 1, got '
-                         f'{meta["action_size"]!r}')
-    hidden = meta['hidden']
-    if not isinstance(hidden, (list, tuple)) or not hidden or not all(
-            _is_int(h) and 1 <= h <= MAX_HIDDEN for h in hidden):
-        raise ValueError(f'{where}: meta.hidden must list layer widths in 1..{MAX_HIDDEN}, '
-                         f'got {hidden!r}')
-    if meta['activation'] not in ACTIVATIONS:
-        raise ValueError(f'{where}: meta.activation {meta["activation"]!r} is not one of '
-                         f'{sorted(ACTIVATIONS)}')
-    rate = meta['max_joint_rate']
-    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not (
-            math.isfinite(rate) and rate > 0.0):
-        raise ValueError(f'{where}: meta.max_joint_rate must be a finite number > 0, got '
-                         f'{rate!r}')
+    return Policy(meta=meta, path=path, actor=actor.eval())
 
 
 def _actor_shapes(observation_size: int, action_size: int,
@@ -234,42 +190,3 @@ def _actor_shapes(observation_size: int, action_size: int,
     shapes['action_net.weight'] = (action_size, width)
     shapes['action_net.bias'] = (action_size,)
     return shapes
-
-
-def check_fit(policy: Policy, model: ServicerConfig) -> ServicerModel:
-    """The servicer ``model``, once ``policy`` is checked to fit it: one action per arm joint,
-    a joint-rate bound within every arm joint's velocity limit. A ValueError names the field."""
-    servicer = ServicerModel(model)
-    layout = servicer.layout
-    where = f'policy_file {policy.path}'
-    if policy.meta['action_size'] != layout.n_arm:
-        raise ValueError(f'{where}: meta.action_size is {policy.meta["action_size"]}, the arm '
-                         f'has {layout.n_arm} joints')
-    limit = float(np.min(servicer.model.velocityLimit[layout.arm_v]))
-    if policy.max_joint_rate > limit:
-        raise ValueError(f'{where}: meta.max_joint_rate {policy.max_joint_rate} rad/s exceeds '
-                         f"the arm's joint velocity limit {limit} rad/s")
-    return servicer
-
-
-class PolicyGuidance:
-    """Callable ``NavState -> desired joint rates (n,)``, rad/s, acting with the mean action.
-
-    Keeps the rates it commanded last (the observation's last block), so build one per episode.
-    """
-
-    def __init__(self, policy: Policy, model: ServicerConfig) -> None:
-        self.policy = policy
-        self.servicer = check_fit(policy, model)
-        n = self.servicer.layout.n_arm
-        self.last_rates = np.zeros(n)
-        # One 33 x 300 x 300 x 300 x 7 forward pass a step: extra threads only contend with
-        # the simulation (measured 0.23 ms with one thread, 5.6 ms with two on a loaded machine).
-        torch.set_num_threads(1)
-
-    def __call__(self, nav: NavState) -> NDArray[np.float64]:
-        rate = self.policy.max_joint_rate
-        observation = build_observation(nav, self.servicer, self.last_rates,
-                                        max_joint_rate=rate)
-        self.last_rates = self.policy.act(observation) * rate
-        return self.last_rates.copy()

@@ -12,15 +12,29 @@ from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 
 from .classical import DlsConfig, DlsGuidance
+from .policy_check import SHIPPED_POLICY, LoadedPolicy
 
 Guidance = Callable[[NavState], NDArray[np.float64]]
+
+#: The suffix of a policy file that onnxruntime serves (any other is a torch policy file).
+ONNX_SUFFIX = '.onnx'
+
+
+def load_any_policy(path: str | Path) -> LoadedPolicy:
+    """The policy in ``path``: an ``.onnx`` file with onnxruntime (torch is not imported), any
+    other with torch (:func:`.policy.load_policy`)."""
+    if Path(path).suffix.lower() == ONNX_SUFFIX:
+        from .onnx_policy import load_onnx_policy
+        return load_onnx_policy(path)
+    from .policy import load_policy  # torch only where it is used
+    return load_policy(path)
 
 
 def build_guidance(setup: GuidanceSetup) -> Guidance:
     """A fresh guidance law (the learned ones keep state: build one per episode)."""
     if setup.kind == 'policy':
-        from .policy import PolicyGuidance, load_policy  # torch only where it is used
-        return PolicyGuidance(load_policy(setup.policy_file), setup.model)
+        from .policy_check import PolicyGuidance
+        return PolicyGuidance(load_any_policy(setup.policy_file), setup.model)
     return DlsGuidance(DlsConfig(model=setup.model),
                        np.array(setup.nominal_joints) if setup.nominal_joints else None)
 
@@ -29,12 +43,13 @@ def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
     """``setup`` with the guidance law named by ``guidance``.
 
     ``classical`` (damped least squares), ``ppo`` (the policy shipped with the package) or the
-    path of a policy file; a policy is loaded here once and checked against the setup's arm
-    (its digest, one action per joint, its rate bound), so a bad file fails before any episode.
+    path of a policy file (``.onnx``: served by onnxruntime); a policy is loaded here once and
+    checked against the setup's arm (its digest, one action per joint, its rate bound), so a bad
+    file fails before any episode.
     """
     if guidance == 'classical':
         return replace(setup, kind='dls', policy_file='')
-    from .policy import SHIPPED_POLICY, check_fit, load_policy
+    from .policy_check import check_fit
     path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
-    check_fit(load_policy(path), setup.model)
+    check_fit(load_any_policy(path), setup.model)
     return replace(setup, kind='policy', policy_file=str(path))
