@@ -27,5 +27,6 @@ setup(
             'guidance = drl_guidance.guidance_node:main',
         ],
         'spacegnc.trainers': ['motion_sync = drl_guidance.training.command:register'],
+        'spacegnc.commands': ['policy = drl_guidance.policy_command:register'],
     },
 )

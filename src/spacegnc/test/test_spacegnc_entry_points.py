@@ -14,7 +14,7 @@ SYSTEMS = 'spacegnc.systems'
 LAUNCHERS = 'spacegnc.launchers'
 #: What this workspace installs; a package may add more.
 SHIPPED = {
-    COMMANDS: {'bag', 'episode', 'launch', 'mc', 'report', 'run', 'train'},
+    COMMANDS: {'bag', 'episode', 'launch', 'mc', 'policy', 'report', 'run', 'train'},
     SYSTEMS: {'docking', 'motion_sync'},
     TRAINERS: {'docking', 'motion_sync'},
     LAUNCHERS: {'docking'},
