@@ -17,8 +17,11 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <!-- the bag libraries (mcap, mcap-ros2-support, rosbags, zstandard) are pip dependencies
-       pinned in the repository's requirements.txt -->
+  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-zstandard-pip</exec_depend>
+  <!-- python3-mcap-pip and python3-zstandard-pip are not in rosdistro: tools/rosdep/spacegnc.yaml
+       defines them; every pip release is pinned in the repository's requirements.lock -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
@@ -26,6 +29,8 @@
   <test_depend>nav_msgs</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>std_msgs</test_depend>
+  <test_depend>mcap-ros2-support</test_depend>
+  <test_depend>python3-numpy</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
