@@ -1,4 +1,5 @@
-"""A campaign's report from its folder alone: ``summary.json``, ``report.md`` and PNG figures.
+"""A campaign's report from its folder alone: ``summary.json``, ``report.md``, PNG figures and
+``report.html`` (self-contained, :mod:`.html_report`).
 
 Reads ``campaign.json``, ``results.csv`` and ``series/``, so ``spacegnc report DIR`` rebuilds
 it at any time, also from a campaign that was killed half-way.
@@ -17,6 +18,7 @@ import numpy as np
 from .core.results import RESULTS_FILE, SERIES_DIR, read_rows, unescape
 from .core.statistics import success_by_bin, success_rate
 from .figures import plot_envelopes, plot_histograms, plot_success_vs
+from .html_report import write_html
 
 #: Series (key in series/*.npz) -> label, scale to the plotted unit, threshold key.
 SERIES = {'along': (r'$e_{p,ax}$ [cm]', 100.0, 'position'),
@@ -91,7 +93,8 @@ def _thresholds(campaign: dict) -> dict[str, float]:
 
 
 def write_report(out: Path) -> Path:
-    """Write ``summary.json``, ``report.md`` and the figures into ``out``; returns report.md."""
+    """Write ``summary.json``, ``report.md``, the figures and ``report.html`` (with
+    ``scenario.yaml``) into ``out``; returns report.md."""
     out = Path(out)
     try:
         campaign = json.loads((out / 'campaign.json').read_text())
@@ -129,11 +132,12 @@ def write_report(out: Path) -> Path:
     if envelope is not None:
         figures.append(envelope)
     success = np.array([row['success'] == 'True' for row in rows])
+    binned = {}
     for parameter in campaign['parameters']:
         values = _floats(rows, parameter)
         if np.unique(values[np.isfinite(values)]).size < 2:
             continue
-        bins = success_by_bin(values, success)
+        bins = binned[parameter] = success_by_bin(values, success)
         figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png', parameter,
                                        title))
         lines += [f'Success against `{parameter}`:', '', '| bin | runs | success | 95 % Wilson |',
@@ -152,4 +156,5 @@ def write_report(out: Path) -> Path:
     partial = path.with_suffix('.partial')
     partial.write_text('\n'.join(lines).rstrip() + '\n')
     os.replace(partial, path)
+    write_html(out, campaign, summary, rows, figures, binned)
     return path
