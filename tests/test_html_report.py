@@ -41,7 +41,7 @@ def test_the_page_has_the_verdict_the_scenario_and_the_duration(campaign_dir):
     assert '<td>0.0 %</td><td>56.1 %</td>' in page           # the Wilson bounds' own cells
     assert 'episode duration 6 s' in page
     assert 'duration: 6.0' in page and 'system: motion_sync' in page
-    assert '<h2>Success against <code>omega_trg_deg</code></h2>' in page
+    assert '<h2>Success against target spin rate [deg/s] <code>omega_trg_deg</code></h2>' in page
 
 
 def test_each_failed_run_is_listed_with_its_cause_and_reruns_identically(campaign_dir, capsys):

@@ -44,9 +44,15 @@ def _save(fig: plt.Figure, path: Path) -> Path:
     return path
 
 
+#: Fewer runs than this get no kernel density: on a handful of points it draws a shape the
+#: data do not have.
+MIN_KDE_RUNS = 20
+
+
 def plot_histograms(samples: dict[str, np.ndarray], path: Path, title: str = '') -> Path:
-    """One histogram per named sample (s), each with its Gaussian kernel density fit, scaled
-    to counts (paper 000's first-entry and time-inside distributions)."""
+    """One histogram per named sample (s), each with its Gaussian kernel density fit (from
+    ``MIN_KDE_RUNS`` runs), scaled to counts (paper 000's first-entry and time-inside
+    distributions)."""
     fig, axes = plt.subplots(1, len(samples), figsize=(5 * len(samples), 3.8), squeeze=False)
     for ax, (label, values) in zip(axes[0], samples.items(), strict=True):
         values = values[np.isfinite(values)]
@@ -57,7 +63,7 @@ def plot_histograms(samples: dict[str, np.ndarray], path: Path, title: str = '')
             ax.text(0.5, 0.5, 'no run', ha='center', transform=ax.transAxes)
             continue
         counts, edges, _ = ax.hist(values, bins=min(30, max(5, values.size // 3)), alpha=0.6)
-        if np.unique(values).size > 2:
+        if values.size >= MIN_KDE_RUNS and np.unique(values).size > 2:
             grid = np.linspace(edges[0], edges[-1], 200)
             density = gaussian_kde(values)(grid) * values.size * (edges[1] - edges[0])
             ax.plot(grid, density, color='tab:red', lw=1.5, label='kernel density')
@@ -67,7 +73,8 @@ def plot_histograms(samples: dict[str, np.ndarray], path: Path, title: str = '')
 
 
 def plot_success_vs(bins: list[Bin], path: Path, parameter: str, title: str = '') -> Path:
-    """Success rate per bin of a parameter with 95 % Wilson bars (paper 001 Fig. 9)."""
+    """Success rate per bin of a parameter with 95 % Wilson bars (paper 001 Fig. 9);
+    ``parameter`` is the x label (its name as a reader knows it, with its unit)."""
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
     centres = np.array([(b.low + b.high) / 2 for b in bins])
     rates = np.array([b.rate.value for b in bins]) * 100

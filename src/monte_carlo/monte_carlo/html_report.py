@@ -16,6 +16,7 @@ from __future__ import annotations
 import base64
 import html
 import os
+import re
 import shlex
 from pathlib import Path
 from typing import Any
@@ -75,8 +76,11 @@ def _cause(row: dict[str, str]) -> str:
 
 
 def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, str]],
-               figures: list[Path], binned: dict[str, list[Bin]]) -> Path:
-    """Write ``out/scenario.yaml`` and ``out/report.html``; returns the page's path."""
+               figures: list[Path], binned: dict[str, list[Bin]],
+               labels: dict[str, str] | None = None) -> Path:
+    """Write ``out/scenario.yaml`` and ``out/report.html``; returns the page's path.
+    ``labels``: parameter -> its name for a reader (mathtext ``$...$`` left out)."""
+    labels = labels or {}
     out = Path(out).resolve()
     scenario = scenario_data(campaign)
     scenario_text = yaml.safe_dump(scenario, sort_keys=False)
@@ -108,7 +112,9 @@ def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, st
             [[name, s['n']] + [f'{s[k]:.3f}' for k in ('mean', 'median', 'min', 'max')]
              for name, s in timed])]
     for parameter, bins in binned.items():
-        parts += [f'<h2>Success against <code>{esc(parameter)}</code></h2>', _table(
+        label = re.sub(r'\s*\$[^$]*\$', '', labels.get(parameter, ''))
+        parts += [f'<h2>Success against {esc(label) + " " if label else ""}'
+                  f'<code>{esc(parameter)}</code></h2>', _table(
             ['bin', 'runs', 'success', '95 % Wilson'],
             [[f'{b.low:.4g} – {b.high:.4g}', b.rate.n, f'{100 * b.rate.value:.1f} %',
               f'{100 * b.rate.low:.1f}–{100 * b.rate.high:.1f} %'] for b in bins])]

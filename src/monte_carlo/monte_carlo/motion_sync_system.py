@@ -115,6 +115,14 @@ class MotionSyncSystem:
                   'base_offset', 'joint_offset_deg', 'locked_joint')
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'min_singular_value', 'duration')
+    #: The parameters as the papers name them, with their units (report axes and headings).
+    labels = {'omega_trg_deg': r'target spin rate $\omega_{trg}$ [deg/s]',
+              'omega_err_deg': r'spin-rate error $\omega_{err}$ [deg/s]',
+              'target_radius': 'target radius [m]',
+              'grasp_radius': 'grasp point from the face centre [m]',
+              'base_offset': 'initial base offset [m]',
+              'joint_offset_deg': 'largest initial joint offset [deg]',
+              'locked_joint': 'locked joint'}
     backends = ('inproc', 'ros')
     batch_size = 1
 

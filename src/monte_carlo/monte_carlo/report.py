@@ -92,6 +92,16 @@ def _thresholds(campaign: dict) -> dict[str, float]:
     return {'position': thresholds.position * 100, 'attitude': thresholds.attitude_deg}
 
 
+def parameter_labels(campaign: dict) -> dict[str, str]:
+    """Parameter -> its name as a reader knows it, with its unit: the system's ``labels``
+    (optional: a system without them is labelled with its column names)."""
+    from .core.systems import get_system
+    try:
+        return dict(getattr(get_system(campaign['system']), 'labels', {}))
+    except ValueError:     # a folder of a system not installed here: the report still builds
+        return {}
+
+
 def write_report(out: Path) -> Path:
     """Write ``summary.json``, ``report.md``, the figures and ``report.html`` (with
     ``scenario.yaml``) into ``out``; returns report.md."""
@@ -132,14 +142,15 @@ def write_report(out: Path) -> Path:
     if envelope is not None:
         figures.append(envelope)
     success = np.array([row['success'] == 'True' for row in rows])
+    labels = parameter_labels(campaign)
     binned = {}
     for parameter in campaign['parameters']:
         values = _floats(rows, parameter)
         if np.unique(values[np.isfinite(values)]).size < 2:
             continue
         bins = binned[parameter] = success_by_bin(values, success)
-        figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png', parameter,
-                                       title))
+        figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png',
+                                       labels.get(parameter, parameter), title))
         lines += [f'Success against `{parameter}`:', '', '| bin | runs | success | 95 % Wilson |',
                   '|---|---|---|---|']
         lines += [f'| {b.low:.4g} – {b.high:.4g} | {b.rate.n} | {100 * b.rate.value:.1f} % | '
@@ -156,5 +167,5 @@ def write_report(out: Path) -> Path:
     partial = path.with_suffix('.partial')
     partial.write_text('\n'.join(lines).rstrip() + '\n')
     os.replace(partial, path)
-    write_html(out, campaign, summary, rows, figures, binned)
+    write_html(out, campaign, summary, rows, figures, binned, labels)
     return path
