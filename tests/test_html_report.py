@@ -30,7 +30,12 @@ def test_the_page_embeds_every_figure_and_fetches_nothing(campaign_dir):
                                          'success_vs_omega_trg_deg.png'}
     for png in figures:
         assert base64.b64encode(png.read_bytes()).decode() in page, png.name
-    assert page.count('src="data:image/png;base64,') == len(figures)
+    runs = sorted(campaign_dir.glob('runs/run_*/episode.png'))
+    assert [p.parent.name for p in runs] == ['run_00000', 'run_00001', 'run_00002']
+    for png in runs:
+        assert base64.b64encode(png.read_bytes()).decode() in page, png
+    assert page.count('src="data:image/png;base64,') == len(figures) + len(runs)
+    assert page.count('re-simulated in process: the same verdict as the run') == len(runs)
     # Nothing from the network or beside the page but the bags' links (none recorded here).
     assert re.findall(r'(?:src|href)="(?!data:)', page) == []
 
@@ -59,3 +64,20 @@ def test_each_failed_run_is_listed_with_its_cause_and_reruns_identically(campaig
     original = next(row for row in rows if row['run'] == again['run'])
     assert {k: v for k, v in again.items() if k not in VOLATILE} == {
         k: v for k, v in original.items() if k not in VOLATILE}
+
+
+def test_the_run_figures_simulation_is_the_campaigns_episode():
+    """Recording the states for a run's figure changes nothing of the episode."""
+    import numpy as np
+    from drl_guidance.core.selection import build_guidance
+    from episode_loop.core.run import run_episode
+    from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
+    from monte_carlo.run_figures import simulate
+
+    setup = episode_setup(MotionSyncScenario(duration=6.0))
+    plain = run_episode(setup, build_guidance(setup.guidance))
+    observed, detail = simulate(setup, build_guidance(setup.guidance))
+    for series in ('t', 'along', 'across', 'attitude'):
+        np.testing.assert_array_equal(getattr(observed, series), getattr(plain, series))
+    assert detail.t.shape == (21,) and detail.q.shape == (21, 7) and detail.wrench.shape == (21, 6)
+    assert np.all(np.abs(detail.tau) <= setup.controller.config.max_joint_torque)

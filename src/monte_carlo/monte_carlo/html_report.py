@@ -61,9 +61,9 @@ def _table(head: list[str], rows: list[list[Any]]) -> str:
             + '</table>')
 
 
-def _figure(path: Path) -> str:
+def _figure(path: Path, name: str = '') -> str:
     data = base64.b64encode(path.read_bytes()).decode('ascii')
-    name = html.escape(path.name)
+    name = html.escape(name or path.name)
     return (f'<figure><img alt="{name}" src="data:image/png;base64,{data}">'
             f'<figcaption>{name}</figcaption></figure>')
 
@@ -77,9 +77,11 @@ def _cause(row: dict[str, str]) -> str:
 
 def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, str]],
                figures: list[Path], binned: dict[str, list[Bin]],
-               labels: dict[str, str] | None = None) -> Path:
+               labels: dict[str, str] | None = None,
+               run_figures: list[tuple[int, Path, str]] = ()) -> Path:
     """Write ``out/scenario.yaml`` and ``out/report.html``; returns the page's path.
-    ``labels``: parameter -> its name for a reader (mathtext ``$...$`` left out)."""
+    ``labels``: parameter -> its name for a reader (mathtext ``$...$`` left out);
+    ``run_figures``: ``(run, PNG, note)`` of the runs shown one by one."""
     labels = labels or {}
     out = Path(out).resolve()
     scenario = scenario_data(campaign)
@@ -120,6 +122,14 @@ def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, st
               f'{100 * b.rate.low:.1f}–{100 * b.rate.high:.1f} %'] for b in bins])]
     if figures:
         parts += ['<h2>Figures</h2>'] + [_figure(path) for path in figures]
+    if run_figures:
+        parts.append('<h2>Runs one by one</h2><p>The first runs and every failed one (up to '
+                     f'{len(run_figures)} here): joints against their limits, efforts against '
+                     'saturation, errors against thresholds, the smallest singular value, the '
+                     'paths.</p>')
+        for run, path, note in run_figures:
+            parts += [f'<h3>Run {run}</h3><p>{esc(note)}</p>',
+                      _figure(path, path.relative_to(out).as_posix())]
     failed = [row for row in rows if row['success'] != 'True']
     parts.append(f'<h2>Failed runs ({len(failed)})</h2>')
     if failed:

@@ -22,6 +22,7 @@ import yaml
 from drl_guidance.core.selection import build_guidance, select_guidance
 from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
 from episode_loop.core.run import run_episode
+from episode_loop.core.verdict import Verdict
 from episode_loop.graph import EpisodeGraph, remove_recorded_shm
 from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
@@ -140,6 +141,19 @@ class MotionSyncSystem:
                         campaign, campaign.parameters({**firsts, name: value}), rng))
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
+
+    def run_figure(self, campaign: CampaignSpec, index: int, path: Path, title: str = ''
+                   ) -> Verdict:
+        """Re-run run ``index`` in process (the graph in lockstep is the same episode, to
+        1e-9) and write its page of panels (:mod:`.run_figures`) to ``path``; its verdict."""
+        from .core.scenario_file import run_spec
+        from .run_figures import plot_run, simulate
+
+        spec = run_spec(campaign, index)
+        setup = run_setup(spec, scenario_of(spec))
+        result, detail = simulate(setup, build_guidance(setup.guidance))
+        plot_run(result, detail, setup, path, title)
+        return result.verdict
 
     def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]:
         for spec in runs:

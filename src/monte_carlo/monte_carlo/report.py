@@ -102,6 +102,43 @@ def parameter_labels(campaign: dict) -> dict[str, str]:
         return {}
 
 
+#: Runs that get their own page of panels: the first ones, and every failed one, up to a cap
+#: (each is re-simulated in process when the report is written).
+RUN_FIGURES_FIRST = 3
+RUN_FIGURES_MAX = 20
+
+
+def _run_figures(out: Path, campaign: dict, rows: list[dict[str, str]], title: str
+                 ) -> list[tuple[int, Path, str]]:
+    """``(run, figure, note)`` for the first runs and the failed ones, through the system's
+    ``run_figure`` (optional: a system without one gets none)."""
+    from .core.scenario_file import parse_campaign
+    from .core.systems import get_system
+    from .html_report import scenario_data
+
+    try:
+        system = get_system(campaign['system'])
+    except ValueError:
+        return []
+    if not hasattr(system, 'run_figure'):
+        return []
+    spec = parse_campaign(scenario_data(campaign), campaign['scenario'])
+    chosen = sorted((r for r in rows if r['cause'] != 'error' and (
+        int(r['run']) < RUN_FIGURES_FIRST or r['success'] != 'True')),
+        key=lambda r: int(r['run']))[:RUN_FIGURES_MAX]
+    figures = []
+    for row in chosen:
+        run = int(row['run'])
+        path = out / 'runs' / f'run_{run:05d}' / 'episode.png'
+        verdict = system.run_figure(spec, run, path, f'{title}, run {run}')
+        same = (str(verdict.success) == row['success'] and verdict.cause == row['cause'])
+        note = 're-simulated in process: the same verdict as the run' if same else (
+            f're-simulated in process: {verdict.cause or "success"}, the run: '
+            f'{row["cause"] or "success"} (not the same episode: see the campaign backend)')
+        figures.append((run, path, note))
+    return figures
+
+
 def write_report(out: Path) -> Path:
     """Write ``summary.json``, ``report.md``, the figures and ``report.html`` (with
     ``scenario.yaml``) into ``out``; returns report.md."""
@@ -167,5 +204,6 @@ def write_report(out: Path) -> Path:
     partial = path.with_suffix('.partial')
     partial.write_text('\n'.join(lines).rstrip() + '\n')
     os.replace(partial, path)
-    write_html(out, campaign, summary, rows, figures, binned, labels)
+    write_html(out, campaign, summary, rows, figures, binned, labels,
+               _run_figures(out, campaign, rows, title))
     return path

@@ -38,18 +38,28 @@ class EpisodeResult:
     stopped_singular: bool
 
 
-def run_episode(setup: EpisodeSetup, guidance: Guidance) -> EpisodeResult:
-    """Run one episode to its time limit or to a singular configuration."""
+def run_episode(setup: EpisodeSetup, guidance: Guidance,
+                observe: Callable[[EpisodeSim, float], None] | None = None) -> EpisodeResult:
+    """Run one episode to its time limit or to a singular configuration.
+
+    :param observe: called with the simulation and its smallest GJM singular value at the
+        start and after every guidance step (reports record the states it reads; it must not
+        change them).
+    """
     sim = EpisodeSim(setup)
     monitor = setup.monitor
     samples = []
     min_sv = sim.smallest_singular_value()
     singular = min_sv < monitor.min_singular_value
+    if observe is not None:
+        observe(sim, min_sv)
     while not sim.done and not singular:
         samples.extend(sim.step(guidance(sim.nav_state())))
         sigma = sim.smallest_singular_value()
         min_sv = min(min_sv, sigma)
         singular = sigma < monitor.min_singular_value
+        if observe is not None:
+            observe(sim, sigma)
     t = np.array([s[0] for s in samples])
     errors = np.array([s[1] for s in samples]).reshape(-1, 4)
     inside = [monitor.thresholds.inside(s[1]) for s in samples]

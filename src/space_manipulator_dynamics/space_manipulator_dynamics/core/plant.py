@@ -134,6 +134,13 @@ class ServicerPlant:
         self._q, self._v = q, v
 
     @property
+    def applied_effort(self) -> Vector:
+        """(nv,) the generalized efforts of the last step (base wrench, arm torques), read-only."""
+        view = self._tau.view()
+        view.flags.writeable = False
+        return view
+
+    @property
     def locked_joints(self) -> tuple[int, ...]:
         """Locked arm joints, 1-based."""
         return tuple(index - self.servicer.layout.arm_v.start + 1 for index in self._locked)
