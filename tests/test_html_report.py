@@ -81,3 +81,14 @@ def test_the_run_figures_simulation_is_the_campaigns_episode():
         np.testing.assert_array_equal(getattr(observed, series), getattr(plain, series))
     assert detail.t.shape == (21,) and detail.q.shape == (21, 7) and detail.wrench.shape == (21, 6)
     assert np.all(np.abs(detail.tau) <= setup.controller.config.max_joint_torque)
+
+
+def test_a_recorded_bag_is_linked_from_the_page(campaign_dir, tmp_path):
+    import shutil
+
+    copy = tmp_path / 'campaign'
+    shutil.copytree(campaign_dir, copy, ignore=shutil.ignore_patterns('rerun'))
+    (copy / 'runs' / 'run_00001' / 'bag').mkdir(parents=True)
+    assert main(['report', str(copy)]) == 0
+    page = (copy / 'report.html').read_text(encoding='utf-8')
+    assert '<a href="runs/run_00001/bag">runs/run_00001/bag</a>' in page
