@@ -51,9 +51,13 @@ def _worst(a: NDArray, b: NDArray) -> float:
     return float(np.max(np.abs(np.asarray(a, np.float64) - np.asarray(b, np.float64))))
 
 
-def export_onnx(policy: Policy, out: Path) -> float:
+def export_onnx(policy: Policy, out: Path, atol: float = ATOL) -> float:
     """Write ``policy``'s actor to ``out`` as a sealed ONNX policy; the largest difference of
-    onnxruntime's actions from torch's (<= ``ATOL``, else ValueError and nothing written)."""
+    onnxruntime's actions from torch's (<= ``atol``, else ValueError and nothing written).
+
+    onnxruntime's float32 Tanh is an approximation (up to 2.7e-7 from the exact value, torch's
+    3e-8), which the layers after it amplify by their weights: the shipped policy stays at
+    5.4e-7, an actor of larger weights may not, and is refused unless ``atol`` is raised."""
     import onnx
 
     out = Path(out)
@@ -79,8 +83,9 @@ def export_onnx(policy: Policy, out: Path) -> float:
         exported = load_onnx_policy(tmp)
         obs = check_observations(int(policy.meta['observation_size']))
         worst = max(_worst(exported.act(o), policy.act(o)) for o in obs)
-        if worst > ATOL:
-            raise ValueError(f'{out}: onnxruntime differs from torch by {worst:.3g} > {ATOL:g}')
+        if worst > atol:
+            raise ValueError(f'{out}: onnxruntime differs from torch by {worst:.3g} > {atol:g} '
+                             '(nothing written; --atol to accept more)')
         tmp.replace(out)
     finally:
         tmp.unlink(missing_ok=True)
@@ -105,13 +110,17 @@ def _spaces_env(observation_size: int, action_size: int) -> Any:
     return Spaces()
 
 
-def export_sb3(policy: Policy, out: Path) -> float:
+def export_sb3(policy: Policy, out: Path, atol: float = ATOL) -> float:
     """Write ``policy`` as an SB3 PPO zip (``out``, ``.zip`` added by SB3 if missing); the
     largest difference of ``PPO.load(out).predict(obs, deterministic=True)`` from
-    ``policy.act`` (<= ``ATOL``, else ValueError)."""
+    ``policy.act`` (<= ``atol``, else ValueError)."""
     from stable_baselines3 import PPO
 
     meta = policy.meta
+    if meta.get('output', 'linear') != 'linear':
+        raise ValueError(f'policy_file {policy.path}: meta.output is {meta["output"]!r} (an '
+                         "actor imported from SAC or TD3): a PPO zip's deterministic action "
+                         'is its last layer, clipped; export this one with --onnx')
     activation = {name: cls for cls, name in ACTIVATIONS.items()}[meta['activation']]
     hidden = [int(h) for h in meta['hidden']]
     log_std = float(meta.get('config', {}).get('ppo', {}).get('log_std_init', -2.3))
@@ -131,10 +140,10 @@ def export_sb3(policy: Policy, out: Path) -> float:
     loaded = PPO.load(saved, device='cpu')
     obs = check_observations(int(meta['observation_size']))
     worst = max(_worst(loaded.predict(o, deterministic=True)[0], policy.act(o)) for o in obs)
-    if worst > ATOL:
+    if worst > atol:
         saved.unlink()
         raise ValueError(f'{saved}: PPO.load(...).predict differs from the policy by '
-                         f'{worst:.3g} > {ATOL:g}')
+                         f'{worst:.3g} > {atol:g}')
     return worst
 
 

@@ -25,17 +25,20 @@ def policy_export(args: argparse.Namespace) -> int:
     """Write the policy file as ONNX and/or an SB3 zip, each checked against torch."""
     if args.onnx is None and args.sb3 is None:
         raise ValueError('export: give --onnx OUT, --sb3 OUT or both')
+    if not (math.isfinite(args.atol) and args.atol > 0):
+        raise ValueError(f'atol: must be a number > 0, got {args.atol}')
     from .core.policy import load_policy
-    from .interop import ATOL, export_onnx, export_sb3
+    from .interop import export_onnx, export_sb3
 
     policy = load_policy(_source(args.file))
     if args.onnx is not None:
-        worst = export_onnx(policy, args.onnx)
-        print(f'wrote {args.onnx}: onnxruntime matches torch to {worst:.2g} (limit {ATOL:g})')
+        worst = export_onnx(policy, args.onnx, args.atol)
+        print(f'wrote {args.onnx}: onnxruntime matches torch to {worst:.2g} '
+              f'(limit {args.atol:g})')
     if args.sb3 is not None:
-        worst = export_sb3(policy, args.sb3)
+        worst = export_sb3(policy, args.sb3, args.atol)
         print(f'wrote {args.sb3}: PPO.load(...).predict(deterministic=True) matches the policy '
-              f'to {worst:.2g} (limit {ATOL:g})')
+              f'to {worst:.2g} (limit {args.atol:g})')
     return 0
 
 
@@ -64,10 +67,13 @@ def register(commands: argparse._SubParsersAction) -> None:
     export = verbs.add_parser(
         'export', help='a policy file as ONNX (onnxruntime) and/or an SB3 PPO zip',
         description='Each output is checked before it is kept: onnxruntime and '
-        'PPO.load(...).predict(deterministic=True) must give the actions of torch to 1e-6.')
+        'PPO.load(...).predict(deterministic=True) must give the actions of torch to --atol.')
     export.add_argument('file', help="policy file (.pt), or 'ppo' for the shipped policy")
     export.add_argument('--onnx', type=Path, metavar='OUT', help='write an ONNX policy here')
     export.add_argument('--sb3', type=Path, metavar='OUT', help='write an SB3 PPO zip here')
+    export.add_argument('--atol', type=float, default=1e-6,
+                        help="largest difference of an action from torch's that is accepted "
+                        "(default 1e-6; onnxruntime's Tanh is an approximation)")
     export.set_defaults(handler=policy_export)
     imp = verbs.add_parser(
         'import', help="an SB3 model's actor (PPO, A2C, SAC, TD3, DDPG) as a policy file",

@@ -108,6 +108,9 @@ def test_an_sb3_actor_of_any_algorithm_imports_with_its_actions(algorithm, tmp_p
                                    rtol=0, atol=1e-6)
     assert policy.meta['output'] == ('linear' if algorithm in ('PPO', 'A2C') else 'tanh')
     select_guidance(episode_setup(MotionSyncScenario()).guidance, str(out))   # fits the task
+    if algorithm in OFF_POLICY:
+        with pytest.raises(ValueError, match="meta.output is 'tanh'"):
+            export_sb3(policy, tmp_path / 'ppo.zip')
 
 
 @pytest.mark.parametrize('sizes, field', [((10, 7), 'observation_space'),
@@ -123,3 +126,9 @@ def test_export_checks_on_observations_past_the_clip():
     obs = check_observations(OBSERVATION_SIZE)
     actions = np.stack([load_policy(SHIPPED_POLICY).act(o) for o in obs])
     assert np.any(np.abs(actions) == 1.0) and np.any(np.abs(actions) < 1.0)
+
+
+def test_an_export_beyond_its_tolerance_writes_nothing(tmp_path):
+    with pytest.raises(ValueError, match='onnxruntime differs from torch by .* > 1e-09'):
+        export_onnx(load_policy(SHIPPED_POLICY), tmp_path / 'p.onnx', atol=1e-9)
+    assert list(tmp_path.iterdir()) == []
