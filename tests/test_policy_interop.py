@@ -80,7 +80,9 @@ def test_an_onnx_policy_gives_the_in_process_episode_in_the_graph(exported, tmp_
     onnx_run = replace(setup, guidance=select_guidance(setup.guidance,
                                                        str(exported / 'ppo.onnx')))
     reference = run_episode(setup, build_guidance(onnx_run.guidance))
-    outcome = EpisodeGraph(onnx_run, tmp_path).run(timeout=240.0)
+    # 480 s: the property is equality, not time; under a load average of 14 on 2 cores one
+    # run of this file failed here (cause not kept) while three passed in 50-90 s.
+    outcome = EpisodeGraph(onnx_run, tmp_path).run(timeout=480.0)
     assert_same_episode(outcome, reference, samples=150)
     assert 'ppo.onnx' in outcome.logs['guidance']
 
