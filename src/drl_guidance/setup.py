@@ -30,5 +30,6 @@ setup(
                               'post_grasp = drl_guidance.training.command:register_post_grasp',
                               'joint_failure = drl_guidance.training.command:'
                               'register_joint_failure'],
+        'spacegnc.commands': ['policy = drl_guidance.policy_command:register'],
     },
 )

@@ -23,6 +23,7 @@ from drl_guidance.core.selection import build_guidance, select_guidance
 from episode_loop.core.episode_setup import EpisodeSetup, GuidanceSetup
 from episode_loop.core.run import run_episode
 from episode_loop.core.task import Task
+from episode_loop.core.verdict import Verdict
 from episode_loop.graph import EpisodeGraph, remove_recorded_shm
 from episode_loop.tasks.motion_sync import TASK, MotionSyncScenario, Randomisation
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
@@ -121,6 +122,14 @@ class MotionSyncSystem:
                   'grasp_z')
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'min_singular_value', 'duration')
+    #: The parameters as the papers name them, with their units (report axes and headings).
+    labels = {'omega_trg_deg': r'target spin rate $\omega_{trg}$ [deg/s]',
+              'omega_err_deg': r'spin-rate error $\omega_{err}$ [deg/s]',
+              'target_radius': 'target radius [m]',
+              'grasp_radius': 'grasp point from the face centre [m]',
+              'base_offset': 'initial base offset [m]',
+              'joint_offset_deg': 'largest initial joint offset [deg]',
+              'locked_joint': 'locked joint'}
     backends = ('inproc', 'ros')
     batch_size = 1
 
@@ -141,6 +150,19 @@ class MotionSyncSystem:
                         task)
                 except ValueError as exc:
                     raise ValueError(f'distributions.{name} = {value!r}: {exc}') from None
+
+    def run_figure(self, campaign: CampaignSpec, index: int, path: Path, title: str = ''
+                   ) -> Verdict:
+        """Re-run run ``index`` in process (the graph in lockstep is the same episode, to
+        1e-9) and write its page of panels (:mod:`.run_figures`) to ``path``; its verdict."""
+        from .core.scenario_file import run_spec
+        from .run_figures import plot_run, simulate
+
+        spec = run_spec(campaign, index)
+        setup = run_setup(spec, scenario_of(spec, self.task), self.task)
+        result, detail = simulate(setup, build_guidance(setup.guidance))
+        plot_run(result, detail, setup, path, title)
+        return result.verdict
 
     def run_batch(self, runs: Sequence[RunSpec]) -> Iterable[dict]:
         for spec in runs:

@@ -1,4 +1,5 @@
-"""A campaign's report from its folder alone: ``summary.json``, ``report.md`` and PNG figures.
+"""A campaign's report from its folder alone: ``summary.json``, ``report.md``, PNG figures and
+``report.html`` (self-contained, :mod:`.html_report`).
 
 Reads ``campaign.json``, ``results.csv`` and ``series/``, so ``spacegnc report DIR`` rebuilds
 it at any time, also from a campaign that was killed half-way.
@@ -17,6 +18,7 @@ import numpy as np
 from .core.results import RESULTS_FILE, SERIES_DIR, read_rows, unescape
 from .core.statistics import success_by_bin, success_rate
 from .figures import plot_envelopes, plot_histograms, plot_success_vs
+from .html_report import write_html
 
 #: Series (key in series/*.npz) -> label, scale to the plotted unit, threshold key.
 SERIES = {'along': (r'$e_{p,ax}$ [cm]', 100.0, 'position'),
@@ -93,8 +95,56 @@ def _thresholds(campaign: dict) -> dict[str, float]:
     return {'position': thresholds.position * 100, 'attitude': thresholds.attitude_deg}
 
 
+def parameter_labels(campaign: dict) -> dict[str, str]:
+    """Parameter -> its name as a reader knows it, with its unit: the system's ``labels``
+    (optional: a system without them is labelled with its column names)."""
+    from .core.systems import get_system
+    try:
+        return dict(getattr(get_system(campaign['system']), 'labels', {}))
+    except ValueError:     # a folder of a system not installed here: the report still builds
+        return {}
+
+
+#: Runs that get their own page of panels: the first ones, and every failed one, up to a cap
+#: (each is re-simulated in process when the report is written).
+RUN_FIGURES_FIRST = 3
+RUN_FIGURES_MAX = 20
+
+
+def _run_figures(out: Path, campaign: dict, rows: list[dict[str, str]], title: str
+                 ) -> list[tuple[int, Path, str]]:
+    """``(run, figure, note)`` for the first runs and the failed ones, through the system's
+    ``run_figure`` (optional: a system without one gets none)."""
+    from .core.scenario_file import parse_campaign
+    from .core.systems import get_system
+    from .html_report import scenario_data
+
+    try:
+        system = get_system(campaign['system'])
+    except ValueError:
+        return []
+    if not hasattr(system, 'run_figure'):
+        return []
+    spec = parse_campaign(scenario_data(campaign), campaign['scenario'])
+    chosen = sorted((r for r in rows if r['cause'] != 'error' and (
+        int(r['run']) < RUN_FIGURES_FIRST or r['success'] != 'True')),
+        key=lambda r: int(r['run']))[:RUN_FIGURES_MAX]
+    figures = []
+    for row in chosen:
+        run = int(row['run'])
+        path = out / 'runs' / f'run_{run:05d}' / 'episode.png'
+        verdict = system.run_figure(spec, run, path, f'{title}, run {run}')
+        same = (str(verdict.success) == row['success'] and verdict.cause == row['cause'])
+        note = 're-simulated in process: the same verdict as the run' if same else (
+            f're-simulated in process: {verdict.cause or "success"}, the run: '
+            f'{row["cause"] or "success"} (not the same episode: see the campaign backend)')
+        figures.append((run, path, note))
+    return figures
+
+
 def write_report(out: Path) -> Path:
-    """Write ``summary.json``, ``report.md`` and the figures into ``out``; returns report.md."""
+    """Write ``summary.json``, ``report.md``, the figures and ``report.html`` (with
+    ``scenario.yaml``) into ``out``; returns report.md."""
     out = Path(out)
     try:
         campaign = json.loads((out / 'campaign.json').read_text())
@@ -132,13 +182,15 @@ def write_report(out: Path) -> Path:
     if envelope is not None:
         figures.append(envelope)
     success = np.array([row['success'] == 'True' for row in rows])
+    labels = parameter_labels(campaign)
+    binned = {}
     for parameter in campaign['parameters']:
         values = _floats(rows, parameter)
         if np.unique(values[np.isfinite(values)]).size < 2:
             continue
-        bins = success_by_bin(values, success)
-        figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png', parameter,
-                                       title))
+        bins = binned[parameter] = success_by_bin(values, success)
+        figures.append(plot_success_vs(bins, out / f'success_vs_{parameter}.png',
+                                       labels.get(parameter, parameter), title))
         lines += [f'Success against `{parameter}`:', '', '| bin | runs | success | 95 % Wilson |',
                   '|---|---|---|---|']
         lines += [f'| {b.low:.4g} – {b.high:.4g} | {b.rate.n} | {100 * b.rate.value:.1f} % | '
@@ -155,4 +207,6 @@ def write_report(out: Path) -> Path:
     partial = path.with_suffix('.partial')
     partial.write_text('\n'.join(lines).rstrip() + '\n')
     os.replace(partial, path)
+    write_html(out, campaign, summary, rows, figures, binned, labels,
+               _run_figures(out, campaign, rows, title))
     return path
