@@ -122,7 +122,7 @@ def test_a_killed_campaign_resumes_redoing_nothing_and_duplicating_nothing(tmp_p
 @pytest.mark.parametrize(('argv', 'field'), [
     (['--runs', '1000000000000'], 'runs: expected an integer >= 1 and <= 1000000'),
     (['--duration', '1e30'], 'scenario.duration: must be <= 86400 s'),
-    (['--set', 'locks=[{joint: 42}]'], 'lock.joint: joint 42 does not exist (arm has 7)'),
+    (['--set', 'locks=[{joint: 42}]'], 'locks[0].joint: must be an arm joint 1..7, got 42'),
     (['--seed', '-1'], 'seed: expected an integer >= 0'),
     (['--record', '-5', '--backend', 'ros'], 'record: expected an integer >= -1'),
     (['--only', '-1'], 'only: expected an integer >= 0'),

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from episode_loop.graph import EpisodeGraph, check_rt_priority
+from episode_loop.graph import EPISODE_NODES, EpisodeGraph, check_rt_priority
 from episode_loop.tasks.motion_sync import episode_setup
 from episodes import assert_same_episode, in_process, near_goal
 
@@ -37,7 +37,8 @@ def test_the_nodes_run_fifo_and_the_episode_is_the_in_process_one(tmp_path):
     runner = threading.Thread(target=lambda: outcome.setdefault('r', graph.run(timeout=300.0)))
     runner.start()
     deadline = time.monotonic() + 60.0
-    while len(policies) < 6 and time.monotonic() < deadline and runner.is_alive():
+    while (len(policies) < len(EPISODE_NODES) and time.monotonic() < deadline
+           and runner.is_alive()):
         for name, pid in graph.pids.items():
             try:    # chrt sets the policy, then execs the node: same pid
                 program = Path(f'/proc/{pid}/cmdline').read_text().split('\0')[0]

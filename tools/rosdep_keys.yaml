@@ -37,6 +37,7 @@ keys:
   python3-zstandard-pip: {pip: zstandard, imports: [zstandard], defined_by: spacegnc}
   python3-tensordict-pip: {pip: tensordict, imports: [tensordict], defined_by: spacegnc}
   python3-ray-pip: {pip: ray, imports: [ray], defined_by: spacegnc}
+  python3-foxglove-sdk-pip: {pip: foxglove-sdk, imports: [foxglove], defined_by: spacegnc}
 
 # ROS 2 Jazzy packages (jazzy/distribution.yaml at rosdistro_commit; on pip, the ros-jazzy-*
 # wheels of requirements.lock): the key is the package's name, and so is its module.
@@ -53,5 +54,8 @@ ros:
   - rosgraph_msgs
   - sensor_msgs
   - std_msgs
+  # a Jazzy package (geometry2); where the pip wheels lack it, tools/bootstrap builds upstream's
+  # own from vendor/tf2_msgs
+  - tf2_msgs
   - trajectory_msgs
   - visualization_msgs

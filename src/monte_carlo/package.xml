@@ -16,6 +16,7 @@
   <exec_depend>drl_guidance</exec_depend>
   <!-- docking_report: paper 004's evaluation through the campaign runner -->
   <exec_depend>multi_agent_docking</exec_depend>
+  <exec_depend>pinocchio</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

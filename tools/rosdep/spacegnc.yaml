@@ -2,6 +2,11 @@
 # (tools/rosdep_keys.yaml lists every key, these marked defined_by: spacegnc). To use them:
 #   echo "yaml file://$PWD/tools/rosdep/spacegnc.yaml" | \
 #       sudo tee /etc/ros/rosdep/sources.list.d/50-spacegnc.list && rosdep update
+python3-foxglove-sdk-pip:
+  debian: {pip: {packages: [foxglove-sdk]}}
+  fedora: {pip: {packages: [foxglove-sdk]}}
+  osx: {pip: {packages: [foxglove-sdk]}}
+  ubuntu: {pip: {packages: [foxglove-sdk]}}
 python3-mcap-pip:
   debian: {pip: {packages: [mcap]}}
   fedora: {pip: {packages: [mcap]}}

@@ -20,6 +20,7 @@ the counts go out on ``episode/status`` (:mod:`spacegnc_util.ros.rejections`).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -42,7 +43,7 @@ from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.stamp_join import StampJoin
 from std_msgs.msg import String
 
-from .core.config import resolve_urdf
+from .core.config import PayloadConfig, resolve_urdf
 from .core.frames import WORLD, ServicerFrames, placement_transform
 from .core.model import ServicerModel
 from .core.plant import PlantSetup
@@ -71,7 +72,9 @@ class StatePublisherNode(GraphNode):
         super().__init__('state_publisher', **kwargs)
         params = declare(self, PARAMS)
         setup = load_section(params['episode_file'], 'plant', PlantSetup)
-        servicer = ServicerModel(setup.config.servicer)
+        # The arm's frames without a held payload: a ball-jointed one (paper 001) adds joints
+        # that servicer/joint_states does not carry (its state is servicer/payload/odom).
+        servicer = ServicerModel(replace(setup.config.servicer, payload=PayloadConfig()))
         self._frames = ServicerFrames(servicer)
         self._names = servicer.joint_names
         self._dt_ns = round(setup.config.dt * 1e9)
