@@ -36,8 +36,8 @@ class Reach:
 
 
 def reach(servicer: ServicerModel, q: Sequence[float], locked: Sequence[int], goal: pin.SE3,
-          rng: np.random.Generator, restarts: int = 8, iterations: int = 200,
-          damping: float = 1e-3) -> Reach:
+          rng: np.random.Generator, restarts: int = 8, iterations: int = 300,
+          damping: float = 1e-3, max_step: float = 0.2) -> Reach:
     """The closest the ee gets to ``goal`` (world) moving only the unlocked arm joints.
 
     :param q: (nq,) the configuration: base pose (kept) and the arm's angles (the locked
@@ -69,6 +69,9 @@ def reach(servicer: ServicerModel, q: Sequence[float], locked: Sequence[int], go
                                            servicer.ee_frame_id, pin.LOCAL)
             cols = jac[:, [arm_v0 + i for i in free]]
             step = cols.T @ np.linalg.solve(cols @ cols.T + damping * np.eye(6), error)
+            size = float(np.linalg.norm(step))
+            if size > max_step:           # a trust region: far from the goal, GN overshoots
+                step *= max_step / size
             trial[[arm_q0 + i for i in free]] += step
         ee = servicer.ee_placement(trial)
         found = Reach(ee, trial, float(np.linalg.norm(goal.translation - ee.translation)),
