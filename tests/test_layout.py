@@ -6,8 +6,9 @@ only where it makes no circle. The floors are the table of ARCHITECTURE.md; a pa
 from it fails the test, so a new package has to take its place in the house.
 """
 
-import ast
 from pathlib import Path
+
+from imports import top_level_imports
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -36,19 +37,10 @@ def imports_between_packages() -> dict[tuple[str, str], list[str]]:
     found: dict[tuple[str, str], list[str]] = {}
     for package in names:
         for path in sorted((REPO / 'src' / package / package).rglob('*.py')):
-            tree = ast.parse(path.read_text(encoding='utf-8'), filename=str(path))
-            for node in ast.walk(tree):
-                if isinstance(node, ast.Import):
-                    modules = [alias.name for alias in node.names]
-                elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                    modules = [node.module]
-                else:
-                    continue
-                for module in modules:
-                    top = module.split('.')[0]
-                    if top in names and top != package:
-                        where = f'{path.relative_to(REPO)}:{node.lineno}'
-                        found.setdefault((package, top), []).append(where)
+            for top, line in top_level_imports(path):
+                if top in names and top != package:
+                    where = f'{path.relative_to(REPO)}:{line}'
+                    found.setdefault((package, top), []).append(where)
     return found
 
 

@@ -12,7 +12,6 @@ one of those, and every key rosdistro lacks must have its rule in ``tools/rosdep
 
 from __future__ import annotations
 
-import ast
 import re
 import sys
 from pathlib import Path
@@ -20,6 +19,7 @@ from pathlib import Path
 import pytest
 import yaml
 from catkin_pkg.package import parse_package
+from imports import top_level_imports
 
 REPO = Path(__file__).resolve().parents[1]
 KEYS = yaml.safe_load((REPO / 'tools' / 'rosdep_keys.yaml').read_text())
@@ -39,18 +39,10 @@ def imported(files: list[Path]) -> dict[str, str]:
     """Top-level non-stdlib module -> the first ``file:line`` importing it."""
     found: dict[str, str] = {}
     for path in files:
-        for node in ast.walk(ast.parse(path.read_text(encoding='utf-8'), filename=str(path))):
-            if isinstance(node, ast.Import):
-                modules = [alias.name for alias in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                modules = [node.module]
-            else:
-                continue
-            for module in modules:
-                top = module.split('.')[0]
-                if top not in sys.stdlib_module_names and top != '__future__':
-                    where = path.relative_to(REPO) if path.is_relative_to(REPO) else path
-                    found.setdefault(top, f'{where}:{node.lineno}')
+        for top, line in top_level_imports(path):
+            if top not in sys.stdlib_module_names and top != '__future__':
+                where = path.relative_to(REPO) if path.is_relative_to(REPO) else path
+                found.setdefault(top, f'{where}:{line}')
     return found
 
 
