@@ -92,3 +92,16 @@ def test_a_recorded_bag_is_linked_from_the_page(campaign_dir, tmp_path):
     assert main(['report', str(copy)]) == 0
     page = (copy / 'report.html').read_text(encoding='utf-8')
     assert '<a href="runs/run_00001/bag">runs/run_00001/bag</a>' in page
+
+
+def test_a_campaign_with_a_relative_out_writes_its_page(campaign_dir, tmp_path, monkeypatch):
+    """The README's main job gives no --out: the default results/mc/<scenario> is relative
+    (its run figures' paths were once compared with the resolved folder and refused)."""
+    import shutil
+
+    shutil.copytree(campaign_dir, tmp_path / 'results' / 'campaign',
+                    ignore=shutil.ignore_patterns('rerun'))
+    monkeypatch.chdir(tmp_path)
+    assert main(['report', 'results/campaign']) == 0
+    page = (tmp_path / 'results' / 'campaign' / 'report.html').read_text(encoding='utf-8')
+    assert page.count('re-simulated in process: the same verdict as the run') == 3

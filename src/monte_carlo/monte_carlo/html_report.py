@@ -129,7 +129,7 @@ def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, st
                      'paths.</p>')
         for run, path, note in run_figures:
             parts += [f'<h3>Run {run}</h3><p>{esc(note)}</p>',
-                      _figure(path, path.relative_to(out).as_posix())]
+                      _figure(path, Path(path).resolve().relative_to(out).as_posix())]
     failed = [row for row in rows if row['success'] != 'True']
     parts.append(f'<h2>Failed runs ({len(failed)})</h2>')
     if failed:
