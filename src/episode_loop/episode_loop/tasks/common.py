@@ -11,11 +11,13 @@ guidance step: they are one episode only when these coincide).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from spacegnc_util.core.validation import require, require_positive
+
+from ..core.pose_errors import Thresholds
 
 
 def check_vector(field_name: str, value: object, size: int) -> None:
@@ -30,14 +32,17 @@ def check_whole(field_name: str, ratio: float, message: str) -> None:
     require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1, field_name, message)
 
 
+@dataclass(frozen=True)
 class EpisodeTiming:
-    """Mixin of a scenario dataclass with the timing fields named in the module docstring."""
+    """Base of every task's scenario dataclass: the loop's rates (the module docstring) and the
+    success region, with the papers' values; a task's own fields follow these."""
 
-    duration: float
-    controller_rate_hz: float
-    monitor_rate_hz: float
-    guidance_period: float
-    min_singular_value: float
+    duration: float = 420.0
+    controller_rate_hz: float = 100.0
+    monitor_rate_hz: float = 10.0
+    guidance_period: float = 0.3
+    min_singular_value: float = 0.02
+    thresholds: Thresholds = field(default_factory=Thresholds)
 
     def check_timing(self) -> None:
         """The timing rules of the module docstring, each failure naming its field."""

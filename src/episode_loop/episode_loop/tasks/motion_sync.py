@@ -30,7 +30,7 @@ from target_sim.core.geometry import TargetGeometry
 from target_sim.core.setup import TargetSetup
 
 from ..core.episode_setup import EpisodeSetup, GuidanceSetup, MonitorSetup
-from ..core.pose_errors import PoseErrors, Thresholds, pose_errors
+from ..core.pose_errors import PoseErrors, pose_errors
 from .common import EpisodeTiming, check_vector
 
 #: Initial arm joints of papers 001/002, deg.
@@ -72,12 +72,6 @@ class MotionSyncScenario(EpisodeTiming):
     target: TargetGeometry = field(default_factory=TargetGeometry)
     target_distance: float = 3.25
     standoff: float = 0.4
-    duration: float = 420.0
-    controller_rate_hz: float = 100.0
-    monitor_rate_hz: float = 10.0
-    guidance_period: float = 0.3
-    min_singular_value: float = 0.02
-    thresholds: Thresholds = field(default_factory=Thresholds)
     servicer: ServicerConfig = field(default_factory=ServicerConfig)
     ctc: CtcConfig = field(default_factory=CtcConfig)
     locks: tuple[JointLock, ...] = ()

@@ -57,7 +57,7 @@ from target_sim.core.post_grasp import (
 from target_sim.core.setup import TargetSetup
 
 from ..core.episode_setup import EpisodeSetup, GuidanceSetup, MonitorSetup
-from ..core.pose_errors import Thresholds, pose_errors
+from ..core.pose_errors import pose_errors
 from .common import EpisodeTiming, FunctionTask, check_vector
 from .motion_sync import Q_M0_DEG
 
@@ -140,12 +140,6 @@ class PostGraspScenario(EpisodeTiming):
     goal_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     goal_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
     dls_setpoint_leak: float = 0.5
-    duration: float = 420.0
-    controller_rate_hz: float = 100.0
-    monitor_rate_hz: float = 10.0
-    guidance_period: float = 0.3
-    min_singular_value: float = 0.02
-    thresholds: Thresholds = field(default_factory=Thresholds)
     servicer: ServicerConfig = field(default_factory=_servicer)
     ctc: CtcConfig = field(default_factory=_ctc)
     navigation: NavNoiseConfig = field(default_factory=NavNoiseConfig)
