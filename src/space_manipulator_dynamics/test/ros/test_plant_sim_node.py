@@ -2,19 +2,16 @@
 efforts past the actuator limits saturated; only the controller's efforts and the monitor's
 status taken."""
 
-import os
 from functools import partial
 
 import numpy as np
 import pytest
 import rclpy
-import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
 from space_manipulator_dynamics.plant_sim_node import PlantSimNode
-from spacegnc_util.core.dataclass_io import to_dict
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     joint_state_arrays,
@@ -30,26 +27,20 @@ DT_NS = 10_000_000
 BASE_FORCE, BASE_TORQUE = 100.0, 50.0
 
 
-@pytest.fixture
-def params():
-    return {}
+DOMAIN = 110
 
 
 @pytest.fixture
-def graph(tmp_path, params):
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    rclpy.init(domain_id=110 + os.getpid() % 50)
-    episode = tmp_path / 'episode.yaml'
-    episode.write_text(yaml.safe_dump({
-        'plant': to_dict(PlantSetup(PlantConfig())),
-        'controller': {'config': {'max_base_force': BASE_FORCE, 'max_base_torque': BASE_TORQUE}}}))
+def graph(ros, episode_file, params):
+    episode = episode_file(controller={'config': {'max_base_force': BASE_FORCE,
+                                                  'max_base_torque': BASE_TORQUE}})
     node = rclpy.create_node('ctc_controller')             # the publisher the plant trusts
     received = {'states': [], 'status': []}
     T.subscription(node, T.JOINT_STATES, received['states'].append)
     T.subscription(node, T.STATUS, received['status'].append)
     effort = T.publisher(node, T.JOINT_EFFORT)
     wrench = T.publisher(node, T.BASE_WRENCH)
-    overrides = {'episode_file': str(episode), 'start_delay': 0.0, **params}
+    overrides = {'episode_file': episode, 'start_delay': 0.0, **params}
     plant = PlantSimNode(parameter_overrides=[Parameter(k, value=v)
                                               for k, v in overrides.items()])
     executor = SingleThreadedExecutor()
@@ -60,7 +51,6 @@ def graph(tmp_path, params):
     executor.shutdown()
     plant.destroy_node()
     node.destroy_node()
-    rclpy.try_shutdown()
 
 
 def counted(received, key):

@@ -1,18 +1,14 @@
 """state_publisher in process: the URDF and the static frames once, a /tf message per complete
 servicer tick and per target pose, bad states rejected, counted and never drawn."""
 
-import os
 
 import numpy as np
 import pinocchio as pin
 import pytest
 import rclpy
-import yaml
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
 from space_manipulator_dynamics.state_publisher_node import StatePublisherNode
-from spacegnc_util.core.dataclass_io import to_dict
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     joint_state_msg,
@@ -28,17 +24,12 @@ BASE = [0.1, -0.2, 0.3, 0.0, 0.0, 0.0, 1.0]
 Q_M = np.deg2rad([0, 285, 0, 210, 0, 75, 0])
 
 
-@pytest.fixture
-def params():
-    return {}
+DOMAIN = 160
 
 
 @pytest.fixture
-def graph(tmp_path, params):
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    rclpy.init(domain_id=160 + os.getpid() % 50)
-    episode = tmp_path / 'episode.yaml'
-    episode.write_text(yaml.safe_dump({'plant': to_dict(PlantSetup(PlantConfig()))}))
+def graph(ros, episode_file, params):
+    episode = episode_file()
     probe = rclpy.create_node('plant_sim')
     got = {'tf': [], 'static': [], 'description': [], 'status': []}
     T.subscription(probe, T.TF, got['tf'].append)
@@ -48,7 +39,7 @@ def graph(tmp_path, params):
     pubs = {topic.name: T.publisher(probe, topic)
             for topic in (T.JOINT_STATES, T.BASE_ODOM, T.TARGET_ODOM, T.GRASP_POSE)}
     node = StatePublisherNode(parameter_overrides=[
-        Parameter(k, value=v) for k, v in {'episode_file': str(episode), **params}.items()])
+        Parameter(k, value=v) for k, v in {'episode_file': episode, **params}.items()])
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     executor.add_node(probe)
@@ -60,7 +51,6 @@ def graph(tmp_path, params):
     executor.shutdown()
     node.destroy_node()
     probe.destroy_node()
-    rclpy.try_shutdown()
 
 
 def rejected(got, key):
@@ -129,13 +119,7 @@ def test_a_period_publishes_every_nth_tick(graph):
         0, 2 * DT_NS, 4 * DT_NS]
 
 
-def test_a_period_off_the_control_grid_is_refused(tmp_path):
-    rclpy.init(domain_id=160 + os.getpid() % 50)
-    try:
-        episode = tmp_path / 'episode.yaml'
-        episode.write_text(yaml.safe_dump({'plant': to_dict(PlantSetup(PlantConfig()))}))
-        with pytest.raises(ValueError, match='period: 0.015 s is not a multiple'):
-            StatePublisherNode(parameter_overrides=[
-                Parameter('episode_file', value=str(episode)), Parameter('period', value=0.015)])
-    finally:
-        rclpy.try_shutdown()
+def test_a_period_off_the_control_grid_is_refused(ros, episode_file):
+    with pytest.raises(ValueError, match='period: 0.015 s is not a multiple'):
+        StatePublisherNode(parameter_overrides=[
+            Parameter('episode_file', value=episode_file()), Parameter('period', value=0.015)])
