@@ -56,7 +56,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from spacegnc_util.ros import topics as T
-from spacegnc_util.ros.conversions import NS, ns_from_stamp
+from spacegnc_util.ros.conversions import EPOCH_NS, NS, ns_from_stamp, stamp_from_ns
 from spacegnc_util.ros.topics import Topic
 from std_msgs.msg import Empty
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -318,7 +318,7 @@ def clock(draw: Draw, invalid: bool) -> Fuzzed:
     sec = draw.pick((INT32_MIN, -1, 0, 1, 3000, INT32_MAX, draw.int(INT32_MIN, INT32_MAX)))
     nanosec = draw.pick((0, NS - 1, NS, UINT32_MAX, draw.int(0, UINT32_MAX)))
     msg = Clock(clock=Time(sec=sec, nanosec=nanosec))
-    if sec >= 0 and ns_from_stamp(msg.clock) < TIME_LIMIT_NS:
+    if sec >= 0 and sec * NS + nanosec < TIME_LIMIT_NS:
         return Fuzzed(msg, None, 'a time rclpy holds')
     return Fuzzed(msg, 'stamp', 'negative' if sec < 0 else 'past an int32 of seconds')
 
@@ -384,7 +384,7 @@ class Stamps:
               'far': lambda: self.on_grid(draw, 10 ** 6 * NS, 10 ** 9 * NS)}[cls]()
         if draw.chance(0.2):
             ns += draw.int(1, self.grid_ns - 1)
-        sec, nanosec = divmod(ns, NS)
+        sec, nanosec = divmod(ns + EPOCH_NS, NS)
         if draw.chance(0.2):
             sec, nanosec = sec - 1, nanosec + NS
         return Time(sec=sec, nanosec=nanosec), cls
@@ -982,7 +982,7 @@ def _check_delta(report: GateReport, before: Counter[str], after: Counter[str],
 
 def _timed_stamp(draw: Draw, stamps: Stamps, current_ns: int) -> tuple[Time, int]:
     """The node's current tick one time in two, else any stamp of :class:`Stamps`."""
-    stamp = (Time(sec=current_ns // NS, nanosec=current_ns % NS) if draw.chance(0.5)
+    stamp = (stamp_from_ns(current_ns) if draw.chance(0.5)
              else stamps.draw(draw, False)[0])
     return stamp, ns_from_stamp(stamp)
 
@@ -1074,7 +1074,7 @@ def fuzz_controller(bench: Bench, episode_file: Path, draw: Draw, names: Sequenc
         fuzzed = segment(draw, names, not draw.chance(0.4))
         if draw.chance(0.5):
             ns = setpoint_ns * draw.int(0, horizon_ns // setpoint_ns)
-            fuzzed.msg.header.stamp = Time(sec=ns // NS, nanosec=ns % NS)
+            fuzzed.msg.header.stamp = stamp_from_ns(ns)
         else:
             fuzzed.msg.header.stamp = stamps.draw(draw, False)[0]
             ns = ns_from_stamp(fuzzed.msg.header.stamp)
@@ -1119,7 +1119,7 @@ def fuzz_target(bench: Bench, episode_file: Path, draw: Draw, messages: int) -> 
         fuzzed = clock(draw, True)
         if draw.chance(0.5):        # the plant's next clocks
             ns = target._next_ns + period * draw.int(-2, 3)
-            fuzzed = Fuzzed(Clock(clock=Time(sec=ns // NS, nanosec=ns % NS)), None, 'next')
+            fuzzed = Fuzzed(Clock(clock=stamp_from_ns(ns)), None, 'next')
         ns, next_ns = ns_from_stamp(fuzzed.msg.clock), target._next_ns
         expected = 'stamp' if ns > next_ns + horizon else None
         before = Counter(counts)

@@ -41,11 +41,13 @@ from spacegnc_util.ros.conversions import (
     joint_effort_arrays,
     joint_state_arrays,
     joint_state_msg,
+    ns_from_stamp,
     odometry_arrays,
     odometry_msg,
     pose_stamped_msg,
     segment_arrays,
     segment_msg,
+    stamp_from_ns,
 )
 from spacegnc_util.ros.graph_node import GraphNode
 from trajectory_msgs.msg import JointTrajectory
@@ -101,7 +103,7 @@ def deliver(bench: Bench, node, topic, msg) -> None:
 
 
 def stamped(msg, ns: int):
-    msg.header.stamp = Time(sec=ns // NS, nanosec=ns % NS)
+    msg.header.stamp = stamp_from_ns(ns)
     return msg
 
 
@@ -156,7 +158,8 @@ def test_guidance_never_serves_a_tick_far_ahead(bench, motion_file):
     assert guidance.rejections.counts == {'stamp': 4}
     inputs(0)
     assert bench.spin_until(lambda: len(setpoints) == 1)
-    assert setpoints[0].header.stamp.sec == 0 and guidance.rejections.counts == {'stamp': 4}
+    assert ns_from_stamp(setpoints[0].header.stamp) == 0
+    assert guidance.rejections.counts == {'stamp': 4}
 
 
 def test_target_sim_takes_the_plants_clock_only_and_never_steps_past_its_horizon(
@@ -170,8 +173,8 @@ def test_target_sim_takes_the_plants_clock_only_and_never_steps_past_its_horizon
     assert bench.spin_until(lambda: hostile.get_subscription_count() >= 1)
     hostile.publish(Clock(clock=Time(sec=3)))
     assert bench.spin_until(lambda: target.rejections.counts['untrusted'] == 1)
-    for sec in (INT32_MAX, 5, 16, 15):        # the plant's own clock, by its callback
-        deliver(bench, target, T.CLOCK, Clock(clock=Time(sec=sec)))
+    for clock in (Time(sec=INT32_MAX), *(stamp_from_ns(sec * NS) for sec in (5, 16, 15))):
+        deliver(bench, target, T.CLOCK, Clock(clock=clock))    # the plant's, by its callback
     assert target.rejections.counts == {'untrusted': 1, 'stamp': 2}
     assert target._next_ns == 151 * target._period_ns       # stepped to 15 s, not further
 

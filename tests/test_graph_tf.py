@@ -4,12 +4,14 @@ A recorded graph episode is read back with rosbags (an implementation independen
 writer): the TF tree rebuilt from ``/tf`` and ``/tf_static`` connects every frame to ``world``
 at every tick of the 100 Hz plant, with no gap; the end effector it gives is the plant's
 forward kinematics (Pinocchio, from the recorded true states) to 1e-9; the URDF on
-``robot_description`` parses with Pinocchio to the plant's model.
+``robot_description`` parses with Pinocchio to the plant's model; the bag's times and the
+transforms' stamps are one timeline that starts at a real date (a GUI shows no 1970).
 """
 
 import json
 import re
 from collections import defaultdict
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +24,7 @@ from episodes import near_goal
 from rosbags.highlevel import AnyReader
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
-from spacegnc_util.ros.conversions import ns_from_stamp
+from spacegnc_util.ros.conversions import EPOCH_NS, ns_from_stamp
 
 DT_NS = 10_000_000
 DURATION = 3.0
@@ -122,6 +124,19 @@ def test_the_ee_frame_is_the_plant_forward_kinematics(recorded):
             pose.orientation.y, pose.orientation.z, pose.orientation.w]))
         assert np.abs(tf_ee.homogeneous - published.homogeneous).max() <= 1e-9, ns
     assert worst <= 1e-9, worst
+
+
+def test_log_times_and_stamps_are_one_timeline_from_the_epoch(recorded):
+    """Foxglove plays by log time and looks transforms up by their stamps: both must be the
+    episode's sim time from EPOCH_NS, 2000-01-01T12:00 UTC."""
+    _, messages, _ = recorded
+    assert datetime.fromtimestamp(EPOCH_NS / 1e9, UTC) == datetime(2000, 1, 1, 12, tzinfo=UTC)
+    log_times = [log_ns for topic in messages.values() for log_ns, _ in topic]
+    # logged on the recorder's sim clock (the plant's /clock; the statics before the first)
+    assert EPOCH_NS <= min(log_times) and max(log_times) <= EPOCH_NS + TICKS * DT_NS
+    stamps = [ns_from_stamp(t.header.stamp) for _, msg in messages[T.TF.resolved()]
+              for t in msg.transforms]
+    assert 0 <= min(stamps) and max(stamps) <= TICKS * DT_NS
 
 
 def test_the_robot_description_is_the_plant_model(recorded):

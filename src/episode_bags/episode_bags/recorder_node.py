@@ -27,6 +27,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
 from rclpy.topic_endpoint_info import TopicEndpointInfo
+from spacegnc_util.ros.conversions import EPOCH_NS
 from spacegnc_util.ros.graph_node import GraphNode
 from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
@@ -140,8 +141,10 @@ class RecorderNode(GraphNode):
         write, clock = self._writer.write, self.get_clock()
 
         def _on_message(data: bytes, info: dict) -> None:
+            # Under sim time the clock reads 0 until the first /clock: what comes before it
+            # (robot_description, tf_static) belongs to the episode's start.
             try:
-                write(topic, data, clock.now().nanoseconds, info['source_timestamp'])
+                write(topic, data, clock.now().nanoseconds or EPOCH_NS, info['source_timestamp'])
             except BagError as exc:
                 self._stopped(exc)
 

@@ -90,7 +90,7 @@ def bridge():
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     executor.add_node(probe)
-    yield node, states, lambda: executor.spin_once(timeout_sec=0.02)
+    yield node, probe, states, lambda: executor.spin_once(timeout_sec=0.02)
     executor.shutdown()
     node.destroy_node()
     probe.destroy_node()
@@ -98,7 +98,7 @@ def bridge():
 
 
 def test_a_topic_is_advertised_with_its_schema_and_its_messages_are_the_cdr_bytes(bridge):
-    node, states, spin = bridge
+    node, probe, states, spin = bridge
     msg = joint_state_msg(30_000_000, ['joint1', 'joint2'], [0.1, -0.2], [0.0, 0.5])
     states.publish(msg)
     client = Client(node._writer.port, spin)
@@ -111,7 +111,9 @@ def test_a_topic_is_advertised_with_its_schema_and_its_messages_are_the_cdr_byte
         'cdr', 'sensor_msgs/msg/JointState', 'ros2msg')
     assert channel['schema'] == message_definition('sensor_msgs/msg/JointState')
     client.send({'op': 'subscribe', 'subscriptions': [{'id': 7, 'channelId': channel['id']}]})
-    states.publish(msg)
+    # Sent until a frame comes: the server takes the subscription in a thread of its own, and
+    # a message logged before it has none goes nowhere (flaked under load).
+    probe.create_timer(0.1, lambda: states.publish(msg))
     while True:
         opcode, payload = client.frame()
         if opcode == 2 and payload[0] == 0x01:      # binary: message data

@@ -8,8 +8,12 @@ not use must be empty or of the joints' size. (A message taken for its stamp is 
 tick: one taken for the parts a node reads could complete a tick for another node that reads
 the rest; found by ``tests/fuzz.py``.)
 
-Time: stamps are integer nanoseconds of sim time (``tick k`` at ``k * dt_ns``), so lockstep
-nodes match inputs to ticks exactly, with no float round-off.
+Time: the cores count integer nanoseconds of sim time from the episode's start (``tick k`` at
+``k * dt_ns``), so lockstep nodes match inputs to ticks exactly, with no float round-off. On the
+wire (stamps, ``/clock``, and so the bags' log times) that time starts at :data:`EPOCH_NS`, a
+real date, so that RViz2, Foxglove and ``ros2 bag info`` show one rather than 1970; only
+:func:`stamp_from_ns` and :func:`ns_from_stamp` (and the raw reader in ``stamp_filter``) cross
+between the two.
 """
 
 from __future__ import annotations
@@ -53,12 +57,19 @@ def _unused(field: str, values: ArrayLike, size: int) -> None:
 
 
 # --- time ---------------------------------------------------------------------------------
+#: The wire time of the episode's start: 2000-01-01T12:00:00 UTC, the calendar instant of the
+#: J2000 epoch of astrodynamics (J2000 proper is in TT, 64.184 s earlier in UTC), ns since 1970.
+EPOCH_NS = 946_728_000 * NS
+
+
 def stamp_from_ns(ns: int) -> Time:
-    return Time(sec=int(ns // NS), nanosec=int(ns % NS))
+    """The wire stamp of ``ns`` of episode time."""
+    return Time(sec=int((ns + EPOCH_NS) // NS), nanosec=int((ns + EPOCH_NS) % NS))
 
 
 def ns_from_stamp(stamp: Time) -> int:
-    return int(stamp.sec) * NS + int(stamp.nanosec)
+    """The episode time of a wire stamp, ns (negative before the episode's start)."""
+    return int(stamp.sec) * NS + int(stamp.nanosec) - EPOCH_NS
 
 
 def seconds_from_ns(ns: int) -> float:

@@ -20,7 +20,7 @@ from rclpy.subscription import Subscription
 from rclpy.time_source import TimeSource
 from rosgraph_msgs.msg import Clock
 
-from .conversions import NS, MessageRejected, ns_from_stamp
+from .conversions import NS, MessageRejected
 from .rejections import Rejections
 
 #: The first instant rclpy's ``Time.to_msg`` cannot write: its ``sec`` is an int32.
@@ -54,7 +54,7 @@ class GraphNode(Node):
     def _held_clock(self, take: Callable[[Clock], None]) -> Callable[[Clock], None]:
         """The time source's ``take``, given only the clocks rclpy can hold."""
         def on_clock(msg: Clock) -> None:
-            ns = ns_from_stamp(msg.clock)
+            ns = msg.clock.sec * NS + msg.clock.nanosec      # wire time, since 1970
             if msg.clock.sec < 0 or ns >= TIME_LIMIT_NS:
                 self.rejections.reject('/clock', MessageRejected(
                     'stamp', f'/clock: {ns} ns is not a time rclpy holds (0 to 2^31 s)'))

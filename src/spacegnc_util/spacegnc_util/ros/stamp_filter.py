@@ -14,17 +14,18 @@ from typing import Any
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 
-from .conversions import NS
+from .conversions import EPOCH_NS, NS
 from .topics import Topic
 
 _LITTLE, _BIG = struct.Struct('<iI'), struct.Struct('>iI')
 
 
 def stamp_ns_from_cdr(data: bytes) -> int:
-    """``header.stamp`` in ns of a serialised Header-led message (after the 4-byte CDR
-    encapsulation; byte 1 tells the endianness)."""
+    """``header.stamp`` of a serialised Header-led message, in ns of episode time as
+    :func:`~spacegnc_util.ros.conversions.ns_from_stamp` gives it (the stamp follows the 4-byte
+    CDR encapsulation; byte 1 tells the endianness)."""
     sec, nanosec = (_LITTLE if data[1] & 1 else _BIG).unpack_from(data, 4)
-    return sec * NS + nanosec
+    return sec * NS + nanosec - EPOCH_NS
 
 
 def subscribe_by_stamp(node: Node, topic: Topic, wanted: Callable[[int], bool],
