@@ -30,7 +30,7 @@ from spacegnc_util.ros.trusted import TrustedInputs
 
 #: The nodes of a motion-synchronisation episode graph, whose status the client reads.
 EPISODE_NODES = ('plant_sim', 'target_sim', 'nav_noise', 'guidance', 'ctc_controller',
-                 'episode_monitor')
+                 'episode_monitor', 'state_publisher')
 #: The newest tick only: a client that sends at the plant's tick must not work through a
 #: backlog of old ones.
 NEWEST = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST,
