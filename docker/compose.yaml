@@ -62,7 +62,7 @@ services:
     <<: *node
     command: ["run", "space_manipulator_dynamics", "plant_sim", "--ros-args",
               "-p", "episode_file:=/episode/episode.yaml", "-p", "mode:=lockstep",
-              "-p", "min_subscribers:=2", "-p", "max_lead:=0.5", "-p", "start_delay:=3.0"]
+              "-p", "min_subscribers:=3", "-p", "max_lead:=0.5", "-p", "start_delay:=3.0"]
 
 volumes:
   episode:

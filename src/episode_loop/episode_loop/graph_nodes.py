@@ -132,10 +132,10 @@ EPISODE_GRAPH = (
     # states' transient-local history gives it tick 0 however late it joins).
     NodeSpec('space_manipulator_dynamics', 'state_publisher', (
         ('episode_file', EPISODE_FILE), ('use_sim_time', True))),
-    # Tick 0 waits for the subscribers of servicer/joint_states: nav_noise and the monitor
-    # (and the recorder); the plant leads the monitor by 0.5 s at most.
+    # Tick 0 waits for the subscribers of servicer/joint_states: nav_noise, the monitor and
+    # state_publisher (and the recorder); the plant leads the monitor by 0.5 s at most.
     NodeSpec('space_manipulator_dynamics', 'plant_sim', (
         ('episode_file', EPISODE_FILE), ('mode', MODE),
-        ('min_subscribers', IfRecording(3, 2)), ('max_lead', 0.5),
+        ('min_subscribers', IfRecording(4, 3)), ('max_lead', 0.5),
         ('recorder', IfRecording(RECORDER.node_name, '')))),
 )

@@ -208,12 +208,12 @@ def test_spacegnc_launch_starts_the_episode_nodes_with_their_parameters():
         ('state_publisher', 'space_manipulator_dynamics', 'state_publisher',
          ['-p', episode, '-p', 'use_sim_time:=true']),
         ('plant_sim', 'space_manipulator_dynamics', 'plant_sim',
-         ['-p', episode, '-p', 'mode:=lockstep', '-p', 'min_subscribers:=3',
+         ['-p', episode, '-p', 'mode:=lockstep', '-p', 'min_subscribers:=4',
           '-p', 'max_lead:=0.5', '-p', 'recorder:=recorder']),
     ]
     unrecorded = EpisodeGraph(None, RUN, domain_id=1).commands(RUN / 'e.yaml', RUN / 'r.json')
     assert [c[0] for c in unrecorded] == [name for _, name in EPISODE_NODES]
-    assert unrecorded[-1][3][-4:] == ['-p', 'min_subscribers:=2', '-p', 'max_lead:=0.5']
+    assert unrecorded[-1][3][-4:] == ['-p', 'min_subscribers:=3', '-p', 'max_lead:=0.5']
     assert EPISODE_NODES == (
         ('episode_loop', 'episode_monitor'), ('ctc_controller', 'ctc_controller'),
         ('drl_guidance', 'guidance'), ('navigation', 'nav_noise'),
