@@ -334,7 +334,7 @@ class PlantSimNode(GraphNode):
         self._hold = True
         self._hold_tick = self._tick
         for joint in range(1, len(self._names) + 1):
-            self._plant.lock_joint(joint)
+            self._plant.lock_joint(joint, failure=False)
         message = f'safe hold at t = {self._now_ns / 1e9:.2f} s: controller lost ({reason})'
         self.get_logger().error(message)
         self._rejections.publish(DiagnosticStatus.WARN, message)

@@ -97,6 +97,7 @@ class ServicerPlant:
         self._integrator = LieGroupRK4(self._model)
         self._pending_locks = sorted(config.locks, key=lambda lock: lock.time)
         self._locked: list[int] = []      # indices into v
+        self._failed: list[int] = []      # the failed joints among them, 1-based
         self._free_flying = config.servicer.mode == 'free_flying'
         self._has_payload_joint = layout.payload_v is not None
         self._tau = np.zeros(self.servicer.nv)
@@ -153,12 +154,15 @@ class ServicerPlant:
         ``plant_sim`` publishes with the state of a tick, and what in-process guidance is
         told, so both compositions learn of a failure at the same tick."""
         due = tuple(lock.joint for lock in self._pending_locks if lock.time <= self.t + 1e-12)
-        return tuple(dict.fromkeys(self.locked_joints + due))
+        return tuple(dict.fromkeys((*self._failed, *due)))
 
-    def lock_joint(self, joint: int) -> None:
-        """Brake arm joint ``joint`` (1-based) now, at its current angle."""
+    def lock_joint(self, joint: int, failure: bool = True) -> None:
+        """Brake arm joint ``joint`` (1-based) now, at its current angle: a failure (paper 002;
+        in :attr:`failed_joints`), or not (a safe hold's brakes, which are no joint's fault)."""
         layout = self.servicer.layout
         require(1 <= joint <= layout.n_arm, 'lock.joint', f'joint {joint} does not exist')
+        if failure and joint not in self._failed:
+            self._failed.append(joint)
         index = layout.arm_v.start + joint - 1
         if index in self._locked:
             return

@@ -132,6 +132,18 @@ def test_locked_joint_stays_locked_and_the_brake_conserves_momentum():
     np.testing.assert_allclose(l1, l0, rtol=1e-9)
 
 
+def test_a_safe_holds_brakes_are_no_joint_failure():
+    """The health (``failed_joints``) names the failures only: a hold braking every joint after
+    a failure of joint 4 leaves joint 4 the one failed."""
+    plant = start(FLOATING, np.random.default_rng(3), locks=(JointLock(joint=4, time=0.0),))
+    run(plant, 0.01)
+    for joint in range(1, 8):
+        plant.lock_joint(joint, failure=False)
+    assert plant.locked_joints == (4, 1, 2, 3, 5, 6, 7) and plant.failed_joints == (4,)
+    plant.lock_joint(2)                       # a failure of a joint the hold already braked
+    assert plant.failed_joints == (4, 2)
+
+
 def test_ball_jointed_payload_spring_damps_back_to_rest():
     payload = PayloadConfig(kind='spherical', mass=20.0, stiffness=20.0, damping=10.0)
     brakes = tuple(JointLock(joint=j) for j in range(1, 8))     # arm braked: only the ball swings

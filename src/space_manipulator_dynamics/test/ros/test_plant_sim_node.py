@@ -19,6 +19,7 @@ from spacegnc_util.ros.conversions import (
     ns_from_stamp,
     wrench_msg,
 )
+from spacegnc_util.ros.joint_health import failed_joints
 from spacegnc_util.ros.spinning import spin_until
 
 NAMES = tuple(f'joint{i}' for i in range(1, 8))
@@ -35,8 +36,9 @@ def graph(ros, episode_file, params):
     episode = episode_file(controller={'config': {'max_base_force': BASE_FORCE,
                                                   'max_base_torque': BASE_TORQUE}})
     node = rclpy.create_node('ctc_controller')             # the publisher the plant trusts
-    received = {'states': [], 'status': []}
+    received = {'states': [], 'status': [], 'health': []}
     T.subscription(node, T.JOINT_STATES, received['states'].append)
+    T.subscription(node, T.JOINT_HEALTH, received['health'].append)
     T.subscription(node, T.STATUS, received['status'].append)
     effort = T.publisher(node, T.JOINT_EFFORT)
     wrench = T.publisher(node, T.BASE_WRENCH)
@@ -114,6 +116,9 @@ def test_lockstep_plant_holds_safe_when_the_controller_goes_silent(graph):
     q_b, v_b = joint_state_arrays(received['states'][-1], NAMES)
     np.testing.assert_array_equal(v_b, 0.0)
     np.testing.assert_array_equal(q_a, q_b)
+    # Braked, but no joint failed: the health a failure-aware guidance reads stays clear.
+    assert spin_until(lambda: len(received['health']) > 20)
+    assert failed_joints(received['health'][-1], NAMES, T.JOINT_HEALTH.name) == ()
 
 
 @pytest.mark.parametrize('params', [{'mode': 'realtime', 'deadline_ticks': 3}])
