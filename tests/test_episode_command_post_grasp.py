@@ -33,3 +33,9 @@ def test_bad_input_exits_2_naming_the_field(tmp_path, capsys, text, field):
     scenario.write_text(text)
     assert main(['episode', str(scenario), '--out', str(tmp_path)]) == 2
     assert f'{field}: ' in capsys.readouterr().err
+
+
+def test_a_policy_trained_for_another_task_exits_2(tmp_path, capsys):
+    """The shipped policy is motion synchronisation's: refused, as `spacegnc mc` refuses it."""
+    assert main(['episode', 'post_grasp', '--guidance', 'ppo', '--out', str(tmp_path)]) == 2
+    assert "guidance: cannot use 'ppo': " in capsys.readouterr().err

@@ -22,6 +22,7 @@ from .core.scenario_file import CampaignSpec, RunSpec
 from .motion_sync_system import (
     SERIES_RATE_HZ,
     MotionSyncSystem,
+    check_trained_for,
     guidance_setup,
     result_columns,
 )
@@ -42,14 +43,8 @@ class PostGraspSystem(MotionSyncSystem):
         """The motion_sync checks, and a learned guidance trained for this task (there is no
         shipped post-grasp policy: ``ppo`` names the motion-synchronisation one)."""
         super().validate(campaign)
-        if campaign.guidance != 'classical':
-            from drl_guidance.core.policy import check_task, load_policy  # torch: only here
-            setup = TASK.setup(PostGraspScenario())
-            policy_file = guidance_setup(setup.guidance, campaign.guidance).policy_file
-            try:
-                check_task(load_policy(policy_file), self.name)
-            except ValueError as exc:
-                raise ValueError(f'guidance: cannot use {campaign.guidance!r}: {exc}') from None
+        setup = guidance_setup(TASK.setup(PostGraspScenario()).guidance, campaign.guidance)
+        check_trained_for(setup, self.name, campaign.guidance)
 
     def row(self, spec: RunSpec, scenario: PostGraspScenario,
             result: Mapping[str, Any]) -> dict:

@@ -61,3 +61,7 @@ def test_a_policy_trained_for_another_task_is_refused_naming_the_field():
     with pytest.raises(ValueError, match=r"^guidance: cannot use 'ppo': .*meta\.trained_by "
                                          r"is 'spacegnc train motion_sync'"):
         SYSTEM.validate(campaign(guidance='ppo'))
+
+
+def test_a_law_that_is_no_policy_needs_no_training():
+    SYSTEM.validate(campaign(guidance='classical_aware'))     # the health-aware DLS: no file
