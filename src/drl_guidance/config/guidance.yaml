@@ -4,3 +4,6 @@
     episode_file: ''
     # a policy file to act with instead of the episode file's guidance ('ppo': the shipped one)
     policy_file: ''
+    # inputs stamped more than this many sim seconds after the next guidance tick, or after the
+    # newest input taken, are rejected: nothing of the graph is that far ahead
+    horizon: 1.0

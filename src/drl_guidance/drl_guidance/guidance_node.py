@@ -54,7 +54,8 @@ PARAMS = (
           "guidance law ('ppo': the policy shipped with drl_guidance; a .onnx file: served by "
           "onnxruntime, torch not imported; '': keep it)"),
     Param('horizon', 1.0, 'inputs stamped more than this many sim seconds after the next '
-          'guidance tick are rejected: nothing of the graph is that far ahead', 0.0, 100.0),
+          'guidance tick, or after the newest input taken, are rejected: nothing of the graph '
+          'is that far ahead', 0.01, 100.0),
 )
 
 

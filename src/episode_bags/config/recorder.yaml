@@ -6,3 +6,5 @@
     exclude: ['/rosout', '/parameter_events']
     chunk_size: 1048576                       # bytes per chunk: the most a crash can lose
     compression: zstd                         # zstd, lz4 or none
+    # bag directory to create (required; must not exist or be empty)
+    output: ''

@@ -58,7 +58,8 @@ PARAMS = (
           'nodes whose disappearance from the graph ends the episode as a failure (one that '
           'never came, the recorder of a run that records nothing, is never lost)'),
     Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
-          'stand for a lost plant_sim when its liveliness is not held (the liveliness lease)'),
+          'stand for a lost plant_sim when its liveliness is not held (the liveliness lease)',
+          0.1, 3600.0),
 )
 
 #: The node whose silence the monitor judges: it publishes every true state.

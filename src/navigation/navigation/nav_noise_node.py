@@ -48,7 +48,8 @@ PARAMS = (
           'empty: perfect navigation'),
     Param('seed', 0, 'seed of the measurement noise (np.random.SeedSequence)', 0, 2 ** 62),
     Param('horizon', 1.0, 'a stamp more than this many sim seconds after the last accepted on '
-          'its topic is rejected (the plant and the target send every tick)', 0.0, 100.0),
+          'its topic is rejected (the plant and the target send every tick; at least one '
+          'tick)', 0.01, 100.0),
 )
 
 JOINTS, BASE = T.JOINT_STATES.name, T.BASE_ODOM.name

@@ -55,7 +55,8 @@ PARAMS = (
     Param('period', 0.0, 'sim seconds between two servicer transforms on /tf, a multiple of '
           'the control period (0: every plant tick, 100 Hz)', 0.0, 100.0),
     Param('horizon', 1.0, 'a state stamped more than this many sim seconds after the last one '
-          'of its topic is rejected (the plant and the target send every tick)', 0.0, 100.0),
+          'of its topic is rejected (the plant and the target send every tick; at least one '
+          'tick)', 0.01, 100.0),
     Param('target_frame', 'target', 'TF name of the target body frame'),
     Param('goal_frame', 'goal', 'TF name of the desired end-effector pose (target/grasp/pose)'),
 )

@@ -2,3 +2,6 @@
 /**:
   ros__parameters:
     episode_file: ''
+    # a /clock more than this many sim seconds past the next step is rejected (the plant publishes
+    # one every 10 s at the most)
+    horizon: 10.0
