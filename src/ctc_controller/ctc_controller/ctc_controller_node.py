@@ -188,7 +188,7 @@ class CtcControllerNode(GraphNode):
             np.concatenate((xyzquat, q_arm)), np.concatenate((twist, v_arm)),
             self._base_reference.at(t), self._segment.at(t))
         self._effort.publish(joint_state_msg(ns, self._names, [], [], efforts.joint_torque))
-        self._wrench.publish(wrench_msg(ns, 'base', efforts.base_wrench))
+        self._wrench.publish(wrench_msg(ns, 'base_link', efforts.base_wrench))
         self._next_ns = ns + self._tick_ns
 
 

@@ -127,7 +127,11 @@ class _Worker:
         self.process.join(timeout=5.0)
         code = self.process.exitcode
         if code is not None and code < 0:
-            return f'worker pid {self.process.pid} killed by {signal.Signals(-code).name}'
+            try:
+                name = signal.Signals(-code).name
+            except ValueError:                      # a real-time signal has no name
+                name = f'signal {-code}'
+            return f'worker pid {self.process.pid} killed by {name}'
         return f'worker pid {self.process.pid} exited with code {code}'
 
     def stop(self, grace: float) -> None:

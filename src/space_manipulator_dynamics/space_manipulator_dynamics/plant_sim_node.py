@@ -379,7 +379,7 @@ class PlantSimNode(GraphNode):
         if self._tick % self._clock_ticks == 0:
             self._clock_out.publish(Clock(clock=stamp))
         self._joint_states.publish(joint_state_msg(ns, self._names, q[arm_q], v[arm_v]))
-        self._base_odom.publish(odometry_msg(ns, 'world', 'base', q[:7], v[:6]))
+        self._base_odom.publish(odometry_msg(ns, 'world', 'base_link', q[:7], v[:6]))
         self._ee_pose.publish(pose_stamped_msg(ns, 'world', plant.servicer.ee_placement(q)))
         if self._payload_odom is not None:
             ball_q, ball_v = plant.servicer.layout.payload_q, plant.servicer.layout.payload_v

@@ -81,6 +81,9 @@ class MotionSyncScenario(EpisodeTiming):
     def __post_init__(self) -> None:
         for name in ('omega_trg_deg', 'omega_err_deg'):
             require(bool(np.isfinite(getattr(self, name))), name, 'must be finite')
+        require(self.servicer.payload.kind != 'spherical', 'servicer.payload.kind',
+                "a ball-jointed payload is post_grasp's (paper 001): this task judges the ee, "
+                'which carries none or a rigid one')
         check_vector('base_offset', self.base_offset, 3)
         check_vector('joint_offsets_deg', self.joint_offsets_deg, len(Q_M0_DEG))
         check_vector('grasp_point', self.grasp_point, 2)
@@ -138,8 +141,9 @@ def episode_setup(scenario: MotionSyncScenario) -> EpisodeSetup:
     omega_base = float(np.deg2rad(sc.omega_trg_deg))
     omega_target = float(np.deg2rad(sc.omega_trg_deg + sc.omega_err_deg))
     joints0 = np.deg2rad(np.asarray(Q_M0_DEG) + np.asarray(sc.joint_offsets_deg))
-    q0 = ServicerModel(sc.servicer).configuration(sc.base_offset, joints=joints0)
-    v0 = np.zeros(q0.size - 1)
+    servicer = ServicerModel(sc.servicer)
+    q0 = servicer.configuration(sc.base_offset, joints=joints0)
+    v0 = np.zeros(servicer.nv)
     v0[3] = omega_base                        # the base spins with the target, about x
     arm_q0 = tuple(joints0.tolist())
     return EpisodeSetup(

@@ -263,13 +263,15 @@ def goal_pose(scenario: PostGraspScenario) -> pin.SE3:
 
 
 def check_reachable(scenario: PostGraspScenario) -> None:
-    """A ValueError naming ``goal_position`` when the goal's ee pose is beyond the arm's reach
-    less :data:`REACH_MARGIN` (the full stretch is singular)."""
+    """A ValueError naming the goal's field (``goal_position``, else ``goal_offset``, the one a
+    user sets) when the goal's ee pose is beyond the arm's reach less :data:`REACH_MARGIN` (the
+    full stretch is singular)."""
     shoulder, reach = _reach(scenario.servicer)
     ee_goal = goal_pose(scenario).translation + goal_pose(scenario).rotation @ np.array(
         (scenario.target.face_offset, 0.0, 0.0))
     distance = float(np.linalg.norm(ee_goal - shoulder))
-    require(distance <= reach - REACH_MARGIN, 'goal_position',
+    field_name = 'goal_position' if scenario.goal_position is not None else 'goal_offset'
+    require(distance <= reach - REACH_MARGIN, field_name,
             f"the goal puts the ee {distance:.2f} m from the shoulder, beyond the arm's reach "
             f"of {reach:.2f} m less {REACH_MARGIN} m (the singular full stretch); paper 001's "
             '5 m is out of reach of this servicer (see the episode_loop README)')

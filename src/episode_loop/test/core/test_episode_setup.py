@@ -10,6 +10,7 @@ from episode_loop.tasks.motion_sync import (
     episode_setup,
     sample_scenario,
 )
+from space_manipulator_dynamics.core.config import PayloadConfig, ServicerConfig
 from spacegnc_util.core.dataclass_io import from_dict, to_dict
 
 
@@ -52,3 +53,11 @@ def test_a_scenario_whose_periods_do_not_line_up_names_the_field(changes, field)
     """The graph stops at the duration and the in-process runner at a guidance step."""
     with pytest.raises(ValueError, match=f'^{field}:'):
         MotionSyncScenario(**changes)
+
+
+def test_a_ball_jointed_payload_is_refused_on_motion_sync_naming_the_field():
+    """Only post_grasp judges a ball-jointed payload: here it failed deep in the plant, naming
+    a field (``v``) the user never set."""
+    spherical = ServicerConfig(payload=PayloadConfig(kind='spherical', mass=20.0))
+    with pytest.raises(ValueError, match='^servicer.payload.kind:'):
+        MotionSyncScenario(servicer=spherical)
