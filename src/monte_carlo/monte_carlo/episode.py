@@ -1,8 +1,9 @@
 """One episode as ``spacegnc episode`` and ``spacegnc launch`` run it: motion synchronisation
 (paper 000), or post-grasp reconfiguration (paper 001: ``post_grasp``, or a file of its keys).
 
-``episode``: in process, with the classical DLS guidance, writing ``ee_errors.png`` and
-``.csv``; ``launch``: the same scenario as the ROS graph of :mod:`episode_loop.graph`. Both print
+``episode``: in process, with the scenario's guidance or ``--guidance``, writing
+``ee_errors.png`` and ``.csv``; ``launch``: the same scenario as the ROS graph of
+:mod:`episode_loop.graph`. Both print
 the scenario and the verdict against the scenario's own thresholds. The arguments are
 :mod:`.episode_command`'s.
 """

@@ -54,7 +54,7 @@ def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str
 def register_episode(commands: argparse._SubParsersAction) -> None:
     """Add ``episode`` to the ``spacegnc`` subcommands."""
     episode = commands.add_parser(
-        'episode', help='one in-process motion-synchronisation episode')
+        'episode', help='one in-process episode (motion synchronisation or post-grasp)')
     _scenario_arguments(episode, 'results/episode', 'folder for ee_errors.png and .csv')
     episode.set_defaults(handler=_episode)
 

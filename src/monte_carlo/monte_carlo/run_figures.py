@@ -110,7 +110,7 @@ def plot_run(result: EpisodeResult, detail: RunDetail, setup: EpisodeSetup, path
     ax.axhline(monitor.thresholds.position * 100, color='tab:red', ls='--', lw=1,
                label='threshold')
     ax.legend(fontsize=7, loc='upper right')
-    ax = panel(3, 0, r'ee attitude error $e_\alpha$ [deg]')
+    ax = panel(3, 0, r'attitude error $e_\alpha$ [deg] (post_grasp: the target)')
     ax.semilogy(result.t, np.maximum(np.rad2deg(result.attitude), 1e-4), lw=1)
     ax.axhline(monitor.thresholds.attitude_deg, color='tab:red', ls='--', lw=1,
                label='threshold')

@@ -1,7 +1,8 @@
 """A policy as an ONNX file, run with onnxruntime: the guidance without torch.
 
 ``spacegnc policy export FILE --onnx OUT`` writes the actor of a policy file (the mean, before
-the clip) as an ONNX graph ``observation (N, 33) float32 -> action (N, 7) float32`` (torch's
+the clip) as an ONNX graph ``observation (N, obs) float32 -> action (N, 7) float32`` (obs: 33,
+40 with the failed-joint one-hot; torch's
 exporter), with the policy's metadata in the model's ``metadata_props``::
 
     spacegnc.format  'spacegnc-policy-onnx/1'

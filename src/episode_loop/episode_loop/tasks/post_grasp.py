@@ -22,7 +22,7 @@ nominal arm joints ``q_m0`` of the paper: target centre of mass ~2.53 m ahead of
 paper's "5 m from the platform" is out of the servicer's reach (the ee reaches at most ~4.5 m
 along the base x axis, and only at a singular full stretch); see the package README.
 
-Errors (:meth:`PostGraspTask.errors`): the papers' position errors of the ee split on the base x
+Errors (:func:`errors`, :data:`TASK`'s): the papers' position errors of the ee split on the base x
 axis, and the attitude of the **target** (the payload frame ``p``, whose attitude includes the
 ball joint's deflection; for ``rigid`` it is the ee's); the ee attitude error and the ball-joint
 angle are extra columns.

@@ -6,7 +6,7 @@ ee pose error (``log6`` of ``oMee^-1 oMgoal``), over the free arm joints only, t
 where it is (the free-flying base holds its station), from the start configuration and from
 ``restarts`` random ones (the free joints uniform in [-pi, pi]); the best pose found is kept.
 
-It is kinematics only: joint limits are the URDF's (+-2 pi here, so none in effect) and
+It is kinematics only: no joint limit is applied (the URDF's are +-2 pi, none in effect) and
 collisions (arm with itself, with the base, with the target) are not checked, so "reachable"
 is an upper bound on what any guidance could do.
 """
