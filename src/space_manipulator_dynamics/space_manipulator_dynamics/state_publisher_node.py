@@ -20,13 +20,12 @@ the counts go out on ``episode/status`` (:mod:`spacegnc_util.ros.rejections`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 from typing import Any
 
 import numpy as np
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
     MessageRejected,
@@ -92,32 +91,32 @@ class StatePublisherNode(GraphNode):
         description = T.publisher(self, T.ROBOT_DESCRIPTION)
         description.publish(String(data=resolve_urdf(setup.config.servicer.urdf).read_text()))
         T.publisher(self, T.TF_STATIC).publish(tf_message(0, self._frames.static_transforms()))
-        T.subscription(self, T.JOINT_STATES, self._on_joint_states)
-        T.subscription(self, T.BASE_ODOM, self._on_base_odom)
-        T.subscription(self, T.TARGET_ODOM, self._on_target_odom)
-        T.subscription(self, T.GRASP_POSE, self._on_goal)
+        self._take(T.JOINT_STATES, lambda m, name: joint_state_arrays(m, self._names, name)[0],
+                   partial(self._servicer_tick, 'joints', JOINTS))
+        self._take(T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0],
+                   partial(self._servicer_tick, 'base', BASE))
+        self._take(T.TARGET_ODOM, lambda m, name: odometry_arrays(m, name)[0],
+                   partial(self._world_pose, self._target_frame))
+        self._take(T.GRASP_POSE, lambda m, name: xyzquat_from_pose(m.pose, name),
+                   partial(self._world_pose, self._goal_frame))
         self.get_logger().info(f'{len(self._frames.links)} links, /tf every '
                                f'{self._every_ns / 1e6:g} ms of sim time')
 
+    def _take(self, topic: T.Topic, parse: Callable[[Any, str], np.ndarray],
+              then: Callable[[int, np.ndarray], None]) -> None:
+        """Subscribe to ``topic``: each message parsed and its stamp accepted, else rejected
+        and counted."""
+        def on_message(msg: Any) -> None:
+            try:
+                value = parse(msg, topic.name)
+                ns = self._accept(topic.name, msg.header.stamp)
+            except MessageRejected as error:
+                self.rejections.reject(topic.name, error)
+                return
+            then(ns, value)
+        T.subscription(self, topic, on_message)
+
     # --- the servicer: joints and base joined by stamp ------------------------------------
-    def _on_joint_states(self, msg: JointState) -> None:
-        try:
-            q_m = joint_state_arrays(msg, self._names, JOINTS)[0]
-            ns = self._accept(JOINTS, msg.header.stamp)
-        except MessageRejected as error:
-            self.rejections.reject(JOINTS, error)
-            return
-        self._servicer_tick('joints', JOINTS, ns, q_m)
-
-    def _on_base_odom(self, msg: Odometry) -> None:
-        try:
-            pose = odometry_arrays(msg, BASE)[0]
-            ns = self._accept(BASE, msg.header.stamp)
-        except MessageRejected as error:
-            self.rejections.reject(BASE, error)
-            return
-        self._servicer_tick('base', BASE, ns, pose)
-
     def _servicer_tick(self, name: str, topic: str, ns: int, value: np.ndarray) -> None:
         if ns % self._every_ns:
             return
@@ -132,23 +131,8 @@ class StatePublisherNode(GraphNode):
         self._tf.publish(tf_message(ns, self._frames.transforms(np.concatenate((base, joints)))))
 
     # --- the target and the goal: world poses ---------------------------------------------
-    def _on_target_odom(self, msg: Odometry) -> None:
-        try:
-            pose = odometry_arrays(msg, TARGET)[0]
-            ns = self._accept(TARGET, msg.header.stamp)
-        except MessageRejected as error:
-            self.rejections.reject(TARGET, error)
-            return
-        self._tf.publish(tf_message(ns, [placement_transform(WORLD, self._target_frame, pose)]))
-
-    def _on_goal(self, msg: PoseStamped) -> None:
-        try:
-            pose = xyzquat_from_pose(msg.pose, GOAL)
-            ns = self._accept(GOAL, msg.header.stamp)
-        except MessageRejected as error:
-            self.rejections.reject(GOAL, error)
-            return
-        self._tf.publish(tf_message(ns, [placement_transform(WORLD, self._goal_frame, pose)]))
+    def _world_pose(self, frame: str, ns: int, pose: np.ndarray) -> None:
+        self._tf.publish(tf_message(ns, [placement_transform(WORLD, frame, pose)]))
 
     def _accept(self, topic: str, stamp: Any) -> int:
         """The stamp in ns, if it is on the plant's grid, newer than the last on ``topic``

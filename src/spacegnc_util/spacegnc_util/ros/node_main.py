@@ -9,6 +9,10 @@ full collection in the middle of an episode scans only what the episode made, no
 objects (measured here: 10 ms for a node's 40 000, 50 ms for 180 000 once torch is loaded, i.e.
 up to five realtime ticks).
 
+A message rclpy cannot turn into Python (bytes that are no message of the type: the fault matrix
+found them after a node was SIGKILLed, and rclpy's take raised out of ``spin``, killing the
+reader) is dropped and counted as ``undecodable`` (:class:`GuardedExecutor`); the node lives.
+
 rclpy 7.1's experimental ``EventsExecutor`` would cut the per-callback overhead, but here its
 ``spin()`` fires no timers, stalls with sim time, and a ping-pong of two of them spins both
 processes at 100 % of a core and ignores SIGTERM: the default executor it is.
@@ -18,17 +22,20 @@ from __future__ import annotations
 
 import gc
 from collections.abc import Callable
+from typing import Any
 
 import rclpy
-from rclpy._rclpy_pybind11 import RCLError
+from rclpy._rclpy_pybind11 import RCLError, RMWError
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.publisher import Publisher
+from rclpy.subscription import Subscription
 from std_msgs.msg import Empty
 
 from ..core.dataclass_io import error_line
 from ..core.native_stderr import native_stderr_held
+from .conversions import MessageRejected
 from .topics import alive, publisher
 
 
@@ -51,6 +58,22 @@ def announce_alive(node: Node, name: str) -> Publisher:
     return box[0]
 
 
+class GuardedExecutor(SingleThreadedExecutor):
+    """rclpy's single-threaded executor, but a message that rclpy cannot take is rejected and
+    counted by the node (its :class:`~spacegnc_util.ros.rejections.Rejections`), not raised."""
+
+    def _take_subscription(self, sub: Subscription) -> Callable[[], Any] | None:
+        try:
+            return super()._take_subscription(sub)
+        except (RMWError, RuntimeError, TypeError) as exc:
+            for node in self.get_nodes():
+                if sub in node.subscriptions and hasattr(node, 'rejections'):
+                    node.rejections.reject(sub.topic_name, MessageRejected(
+                        'undecodable', f'{sub.topic_name}: a message rclpy cannot take '
+                        f'({type(exc).__name__}: {exc})'))
+            return None
+
+
 def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     try:
@@ -63,8 +86,10 @@ def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -
     announce_alive(node, name)
     gc.collect()
     gc.freeze()
+    executor = GuardedExecutor()
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:
@@ -73,5 +98,6 @@ def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -
         if rclpy.ok():
             raise
     finally:
+        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
