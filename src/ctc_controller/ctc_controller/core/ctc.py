@@ -117,16 +117,27 @@ class ComputedTorqueController:
             np.full(3, cfg.max_base_force), np.full(3, cfg.max_base_torque),
             np.minimum(cfg.max_joint_torque, self.servicer.effort_limits)))
         self._lower = -self._limit
+        nv = self.servicer.nv
+        # Work arrays of compute(): rewritten every call, never handed out (RNEA copies its
+        # input; the torque it returns is the call's own array).
+        self._error = np.empty(nv)
+        self._a_cmd = np.empty(nv)
+        self._a_ref = np.empty(nv)
 
     def tracking_error(self, q: Vector, base_ref: BaseSetpoint, arm_ref: ArmSetpoint) -> Vector:
         """``e`` (nv,): base position and attitude errors in the base frame, then joints."""
-        # ``.dot`` rather than ``@``: the same product, half the call cost on 3 x 3 operands
-        rotation_t = pin.Quaternion(q[3:7]).toRotationMatrix().T
-        e = np.empty(self.servicer.nv)
-        e[:3] = rotation_t.dot(base_ref[0] - q[:3])
-        e[3:6] = pin.log3(rotation_t.dot(base_ref[1]))
-        np.subtract(arm_ref[0], q[7:], out=e[6:])
-        return e
+        return self._tracking_error(q, base_ref, arm_ref, np.empty(self.servicer.nv))
+
+    @staticmethod
+    def _tracking_error(q: Vector, base_ref: BaseSetpoint, arm_ref: ArmSetpoint,
+                        out: Vector) -> Vector:
+        # ``.dot`` rather than ``@``: the same product, half the call cost on 3 x 3 operands;
+        # XYZQUATToSE3 builds R_b as Quaternion(q[3:7]).toRotationMatrix() does, in one call.
+        rotation_t = pin.XYZQUATToSE3(q[:7]).rotation.T
+        out[:3] = rotation_t.dot(base_ref[0] - q[:3])
+        out[3:6] = pin.log3(rotation_t.dot(base_ref[1]))
+        np.subtract(arm_ref[0], q[7:], out=out[6:])
+        return out
 
     def compute(self, q: Vector, v: Vector, base_ref: BaseSetpoint,
                 arm_ref: ArmSetpoint) -> Efforts:
@@ -135,14 +146,21 @@ class ComputedTorqueController:
         :param base_ref: ``(r*, R*, v_b*, a_b*)`` as from :meth:`BaseReference.at`.
         :param arm_ref: ``(q*, qd*, qdd*)`` as from :meth:`JointSegment.at`.
         """
-        # a_cmd = a* + K_d (v* - v) + K_p e, in place on fresh arrays, in that order
-        a_cmd = np.concatenate((base_ref[2], arm_ref[1]))
+        # a_cmd = a* + K_d (v* - v) + K_p e, on the work arrays: every call on a 13-vector
+        # costs ~0.3 us against ~10 ns of arithmetic, so as few calls as the formula allows.
+        a_cmd, a_ref = self._a_cmd, self._a_ref
+        a_cmd[:6] = base_ref[2]
+        a_cmd[6:] = arm_ref[1]
         a_cmd -= v
         a_cmd *= self._kd
-        a_cmd += np.concatenate((base_ref[3], arm_ref[2]))
-        kp_e = self.tracking_error(q, base_ref, arm_ref)
+        a_ref[:6] = base_ref[3]
+        a_ref[6:] = arm_ref[2]
+        a_cmd += a_ref
+        kp_e = self._tracking_error(q, base_ref, arm_ref, self._error)
         kp_e *= self._kp
         a_cmd += kp_e
         tau = self.servicer.inverse_dynamics(q, v, a_cmd)
-        tau.clip(self._lower, self._limit, out=tau)
+        # clip() without its Python wrapper (~1 us): the same limits, the same result
+        np.minimum(tau, self._limit, out=tau)
+        np.maximum(tau, self._lower, out=tau)
         return Efforts(tau[:6], tau[6:])

@@ -67,6 +67,53 @@ def test_rkmk4_is_fourth_order_on_the_lie_group():
     assert np.isclose(np.linalg.norm(final(0.04)[3:7]), 1.0, atol=1e-12)
 
 
+def _bracket(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """se(3) bracket of twists ``[v, w]``."""
+    return np.concatenate((np.cross(a[3:], b[:3]) + np.cross(a[:3], b[3:]),
+                           np.cross(a[3:], b[3:])))
+
+
+def textbook_rkmk4(model: pin.Model, q, v, dt: float, acceleration):
+    """RKMK4 as the formulas read (np.cross, a fresh array per term): the fast step's reference."""
+    def k(theta, xi):
+        out = xi.copy()
+        c = _bracket(theta[:6], xi[:6])
+        out[:6] += c / 2 + _bracket(theta[:6], c) / 12
+        return out
+
+    a1, k1 = acceleration(q, v), v
+    v2, theta = v + dt / 2 * a1, dt / 2 * k1
+    a2 = acceleration(pin.integrate(model, q, theta), v2)
+    k2 = k(theta, v2)
+    v3, theta = v + dt / 2 * a2, dt / 2 * k2
+    a3 = acceleration(pin.integrate(model, q, theta), v3)
+    k3 = k(theta, v3)
+    v4, theta = v + dt * a3, dt * k3
+    a4 = acceleration(pin.integrate(model, q, theta), v4)
+    k4 = k(theta, v4)
+    return (pin.integrate(model, q, dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)),
+            v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4))
+
+
+def test_rkmk4_step_is_the_textbook_formulas():
+    servicer = ServicerModel(FLOATING)
+    integrator = LieGroupRK4(servicer.model)
+    rng = np.random.default_rng(4)
+    tau = rng.normal(size=servicer.nv)
+
+    def acceleration(q_, v_):
+        return servicer.forward_dynamics(q_, v_, tau)
+
+    q = servicer.configuration((0.1, -0.2, 0.05), (0.1, 0.2, -0.1, 0.97), Q_M0)
+    for _ in range(3):             # the stage rows are reused: later steps must agree too
+        v = rng.normal(scale=0.3, size=servicer.nv)
+        fast = integrator.step(q, v, 0.05, acceleration)
+        reference = textbook_rkmk4(servicer.model, q, v, 0.05, acceleration)
+        np.testing.assert_allclose(fast[0], reference[0], rtol=0, atol=1e-14)
+        np.testing.assert_allclose(fast[1], reference[1], rtol=0, atol=1e-14)
+        q = fast[0]
+
+
 def test_rkmk4_leaves_its_inputs_and_the_accelerations_untouched():
     servicer = ServicerModel(FLOATING)
     integrator = LieGroupRK4(servicer.model)
