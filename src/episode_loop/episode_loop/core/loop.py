@@ -115,7 +115,7 @@ class EpisodeSim:
 
     def _errors(self, goal: pin.SE3) -> PoseErrors:
         q = self.plant.state[0]
-        rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
+        rotation = pin.XYZQUATToSE3(q[:7]).rotation   # as Quaternion(q[3:7]), in one call
         servicer = self.plant.servicer
         ee = servicer.ee_placement(q)
         if servicer.layout.payload_q is None:

@@ -7,6 +7,7 @@ axis (``e_pax``, ``e_ptx``); the attitude error is the angle of ``R_ee^T R_g`` (
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -53,10 +54,10 @@ class PoseErrors(NamedTuple):
 
 def pose_errors(base_rotation: NDArray[np.float64], ee: pin.SE3, goal: pin.SE3) -> PoseErrors:
     """Errors of ``ee`` w.r.t. ``goal`` (world poses), split on the base x axis ``R_b[:, 0]``."""
+    # math.sqrt(x.dot(x)) is what np.linalg.norm computes on a vector, without its ~2 us wrapper
     error = goal.translation - ee.translation
-    axis = base_rotation[:, 0]
-    along = float(error @ axis)
-    norm = float(np.linalg.norm(error))
-    across = float(np.sqrt(max(norm * norm - along * along, 0.0)))
-    attitude = float(np.linalg.norm(pin.log3(ee.rotation.T @ goal.rotation)))
-    return PoseErrors(abs(along), across, attitude, norm)
+    along = float(error.dot(base_rotation[:, 0]))
+    norm = math.sqrt(error.dot(error))
+    across = math.sqrt(max(norm * norm - along * along, 0.0))
+    angle = pin.log3(ee.rotation.T.dot(goal.rotation))
+    return PoseErrors(abs(along), across, math.sqrt(angle.dot(angle)), norm)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -43,7 +44,13 @@ class TargetSetup:
 
     def goal(self, target: TargetSim) -> pin.SE3:
         """Desired ee pose now, world."""
-        return desired_ee_pose(target.pose, self.grasp, self.standoff)
+        return target.pose * self._goal_in_target
+
+    @cached_property
+    def _goal_in_target(self) -> pin.SE3:
+        """``tMee``, the goal in the target frame: constant, so built once (the loop asks for
+        the goal every monitor sample). Not a field: equality, hashing and files ignore it."""
+        return desired_ee_pose(pin.SE3.Identity(), self.grasp, self.standoff)
 
 
 def goal_twist(target_pose: pin.SE3, target_twist_body: NDArray[np.float64],
@@ -51,9 +58,13 @@ def goal_twist(target_pose: pin.SE3, target_twist_body: NDArray[np.float64],
     """World twist ``[v, w]`` (6,) of a frame rigid with the target, from the target's
     body-frame twist ``[v_t, w_t]``: ``w = R w_t``, ``v = R v_t + w x (r_goal - r_t)``."""
     rotation = target_pose.rotation
-    omega = rotation @ target_twist_body[3:6]
-    lever = goal.translation - target_pose.translation
-    return np.concatenate((rotation @ target_twist_body[0:3] + np.cross(omega, lever), omega))
+    omega = rotation.dot(target_twist_body[3:6])
+    w0, w1, w2 = omega.tolist()
+    l0, l1, l2 = (goal.translation - target_pose.translation).tolist()
+    # w x lever on floats: np.cross costs ~10 us on 3-vectors, for 6 products
+    linear = rotation.dot(target_twist_body[0:3])
+    linear += (w1 * l2 - w2 * l1, w2 * l0 - w0 * l2, w0 * l1 - w1 * l0)
+    return np.concatenate((linear, omega))
 
 
 def target_shapes(target: TargetSim, goal: pin.SE3) -> list[Shape]:
