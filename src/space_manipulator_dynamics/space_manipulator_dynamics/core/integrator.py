@@ -93,7 +93,7 @@ class LieGroupRK4:
         self._a = [row[nv:] for row in self._rows]
         self._weights = np.array([1.0, 2.0, 2.0, 1.0]) / 6.0
         self._scales_dt = float('nan')
-        self._scales = self._scale_rows(1.0)
+        self._scale_rows(1.0)                    # sets _scales
 
     def _scale_rows(self, dt: float) -> tuple[Vector, Vector, Vector]:
         """``dt / 2``, ``dt`` (as (2 nv,) rows: an array times an array is ~2x cheaper than an
