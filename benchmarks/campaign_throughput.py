@@ -133,7 +133,8 @@ def main() -> None:
     if walls:
         print(f'scaling 1 -> 2 workers, wall: {walls[1] / walls[2]:.2f}x; in CPU seconds (1 '
               f"worker's total / the busier of 2): {cpu_total[1] / busiest[2]:.2f}x "
-              f'(goal >= 1.75x); 100 episodes on 2 workers: '
+              f"(goal >= 1.75x); the 2 workers' balance (their total / the busier): "
+              f'{cpu_total[2] / busiest[2]:.2f}x; 100 episodes on 2 workers: '
               f'{walls[2] * 100 / args.episodes:.1f} s wall{label}, '
               f'{busiest[2] * 100 / args.episodes:.1f} s with a core each')
     if 'ros' in args.parts:
