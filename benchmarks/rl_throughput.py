@@ -3,7 +3,8 @@
 Prints medians over ``--repeats``:
 - MotionSync-v0 steps per second, one environment in process (one step = 0.3 s = 30 ticks),
   and a step's cost over that of its 30 control ticks (timed inside the same steps): what the
-  observation, reward, monitor samples and GJM add to the simulation;
+  observation, reward, monitor samples and GJM add to the simulation; the same for the
+  post-grasp task's environment;
 - the same with ``--n-envs`` environments in subprocesses (SB3 SubprocVecEnv: all cores);
 - PPO training steps per second (roll-outs and updates, the shipped config's settings: the
   papers' 3 x 300 actor and critic), beside the environments' own rate and beside the learner
@@ -27,7 +28,7 @@ import numpy as np
 import torch
 from drl_guidance.core.policy import SHIPPED_POLICY, load_policy
 from drl_guidance.core.selection import build_guidance, select_guidance
-from drl_guidance.env import MotionSyncEnv
+from drl_guidance.env import MotionSyncEnv, PostGraspEnv
 from drl_guidance.training.command import load_config
 from drl_guidance.training.run import make_venv, new_model
 from episode_loop.core.loop import EpisodeSim
@@ -36,9 +37,10 @@ from machine import describe
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 
-def env_steps_per_second(steps: int) -> tuple[float, float]:
+def env_steps_per_second(steps: int,
+                         env_type: type[MotionSyncEnv] = MotionSyncEnv) -> tuple[float, float]:
     """Steps per second of one env, and the steps' time over that of their control ticks."""
-    env = MotionSyncEnv(duration=420.0)
+    env = env_type(duration=420.0)
     env.reset(seed=1)
     action = np.zeros(7, dtype=np.float32)
     tick, in_ticks = EpisodeSim.tick, [0.0]
@@ -139,6 +141,10 @@ def main() -> None:
     print(f'MotionSync-v0, 1 env in process: {single:.0f} steps/s '
           f'({single * 0.3:.0f}x real time); a step costs {statistics.median(ratios):.2f}x '
           'its 30 control ticks')
+    post_grasp = [env_steps_per_second(args.steps, PostGraspEnv) for _ in range(args.repeats)]
+    print(f'PostGrasp-v0, 1 env in process: {statistics.median(r[0] for r in post_grasp):.0f} '
+          f'steps/s; a step costs {statistics.median(r[1] for r in post_grasp):.2f}x its 30 '
+          'control ticks')
     vec = statistics.median(vec_steps_per_second(args.n_envs, args.steps)
                             for _ in range(args.repeats))
     print(f'MotionSync-v0, {args.n_envs} envs in subprocesses: {vec:.0f} steps/s '
