@@ -57,7 +57,8 @@ class JointSegment:
         return cls(t0, np.asarray(positions, dtype=float), zero, zero)
 
     def at(self, t: float) -> tuple[Vector, Vector, Vector]:
-        """``(q*, qd*, qdd*)`` at time ``t``."""
+        """``(q*, qd*, qdd*)`` at time ``t`` (``q*`` and ``qd*`` are views of one fresh array;
+        ``qdd*`` is the segment's own, read it only)."""
         tau = t - self.t0
         # q + qd tau + qdd tau^2 / 2 and qd + qdd tau in one product (every tick: ~0.9 us
         # against ~2 us for six operations on n-vectors)
