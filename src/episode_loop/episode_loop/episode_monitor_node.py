@@ -27,7 +27,6 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
@@ -101,23 +100,12 @@ class EpisodeMonitorNode(GraphNode):
                     liveliness=lambda info, name=name: self._on_liveliness(name, info),
                     use_default_callbacks=False))
         self._taking_states = False
-        self._waiting = None
         if not params['wait_for_watched'] or not self._watched:
             self._take_states()
-        else:                             # say whom it waits for, every 5 s of wall time
-            self._waiting = self.create_timer(5.0, self._log_waiting,
-                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
-
-    def _log_waiting(self) -> None:
-        missing = [name for name, count in self._watched.items() if not count]
-        self.get_logger().warn(f'waiting for the liveliness of {missing}')
 
     def _take_states(self) -> None:
         """Subscribe to the true states (once)."""
         self._taking_states = True
-        if self._waiting is not None:
-            self.destroy_timer(self._waiting)
-            self.get_logger().info(f'the {len(self._watched)} watched nodes are alive')
         for key, topic, parse in (
                 ('ee', T.EE_POSE, lambda m, name: se3_from_pose(m.pose, name)),
                 ('base', T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0]),
