@@ -36,9 +36,7 @@ services:
     <<: *node
     command: ["run", "episode_loop", "episode_monitor", "--ros-args",
               "-p", "episode_file:=/episode/episode.yaml",
-              "-p", "result_file:=/episode/result.json", "-p", "use_sim_time:=true",
-              "-p", "watch_nodes:=['ctc_controller', 'guidance', 'nav_noise', 'target_sim', 'state_publisher', 'plant_sim']",
-              "-p", "wait_for_watched:=true"]
+              "-p", "result_file:=/episode/result.json", "-p", "use_sim_time:=true"]
   ctc_controller:
     <<: *node
     command: ["run", "ctc_controller", "ctc_controller", "--ros-args",

@@ -6,7 +6,6 @@
     # nodes whose disappearance from the graph ends the episode as a failure (one that never came,
     # the recorder of a run that records nothing, is never lost)
     watch_nodes: [plant_sim, target_sim, nav_noise, guidance, ctc_controller, state_publisher, recorder]
-    # subscribe to the states (tick 0 waits for that) only once the liveliness of every watched node
-    # is held, so that a node dead after tick 0 is always named (the launcher sets it, with the
-    # nodes of its graph)
-    wait_for_watched: false
+    # wall seconds without any input, after the first, that stand for a lost plant_sim when its
+    # liveliness is not held (the liveliness lease)
+    silence_timeout: 5.0

@@ -9,17 +9,17 @@ writes to ``result_file``. It also listens to ``servicer/joint_health`` at its s
 reported locked (``failures``: ``5@120.00``), as a telemetry ground station would.
 
 A watched node that dies ends the episode, ``lost_node:<name>``: its liveliness lapses. A node
-killed before the monitor held its liveliness has none to lapse (the fault matrix: ``plant_sim``
-and ``ctc_controller`` killed at 0.7-0.9 s under load, before the match), so with
-``wait_for_watched`` the monitor subscribes to the states only once it holds every watched
-node's liveliness; the plant's tick 0 waits for that subscription, so any death after tick 0
-lapses.
+killed before the monitor matched its liveliness has none to lapse; for the plant, the source
+of every state judged here, silence stands in: no input for ``silence_timeout`` wall seconds
+after the first, with the plant's liveliness not held, is a lost plant (found by the fault
+matrix: ``plant_sim`` killed at 0.7 s under load, before the match).
 """
 
 from __future__ import annotations
 
 import json
 import math
+import time
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
@@ -56,10 +57,13 @@ PARAMS = (
                           'state_publisher', 'recorder'],
           'nodes whose disappearance from the graph ends the episode as a failure (one that '
           'never came, the recorder of a run that records nothing, is never lost)'),
-    Param('wait_for_watched', False, 'subscribe to the states (tick 0 waits for that) only once '
-          'the liveliness of every watched node is held, so that a node dead after tick 0 is '
-          'always named (the launcher sets it, with the nodes of its graph)'),
+    Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
+          'stand for a lost plant_sim when its liveliness is not held (the liveliness lease)',
+          0.1, 3600.0),
 )
+
+#: The node whose silence the monitor judges: it publishes every true state.
+PLANT = 'plant_sim'
 
 
 class EpisodeMonitorNode(GraphNode):
@@ -89,7 +93,12 @@ class EpisodeMonitorNode(GraphNode):
         self._rejections = self.rejections
         self._status = T.publisher(self, T.STATUS)
         self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
-        self._watched = {name: 0 for name in params['watch_nodes']}  # -> liveliness count
+        self._alive: dict[str, int] = {}            # watched node -> its liveliness' count
+        self._heard: float | None = None            # monotonic s of the last input
+        self._silence_timeout = params['silence_timeout']
+        if PLANT in params['watch_nodes']:
+            self.create_timer(min(0.5, self._silence_timeout / 4), self._on_silence_timer,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         subscribe_by_stamp(self, T.JOINT_HEALTH,
                            lambda ns: self._verdict is None and ns % self._sample_ns == 0,
                            self._on_health)
@@ -99,13 +108,6 @@ class EpisodeMonitorNode(GraphNode):
                 event_callbacks=SubscriptionEventCallbacks(
                     liveliness=lambda info, name=name: self._on_liveliness(name, info),
                     use_default_callbacks=False))
-        self._taking_states = False
-        if not params['wait_for_watched'] or not self._watched:
-            self._take_states()
-
-    def _take_states(self) -> None:
-        """Subscribe to the true states (once)."""
-        self._taking_states = True
         for key, topic, parse in (
                 ('ee', T.EE_POSE, lambda m, name: se3_from_pose(m.pose, name)),
                 ('base', T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0]),
@@ -120,6 +122,7 @@ class EpisodeMonitorNode(GraphNode):
     # --- inputs: keep only the ticks that are judged ---------------------------------------
     def _wanted(self, key: str, ns: int) -> bool:
         """A tick this input is judged at, not judged yet (the rest is never deserialised)."""
+        self._heard = time.monotonic()
         if self._verdict is not None:
             return False
         sample = key != 'joints' and ns % self._sample_ns == 0 and ns >= self._next_sample
@@ -159,12 +162,20 @@ class EpisodeMonitorNode(GraphNode):
 
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
         """A watched node whose liveliness lapses (its process died) ends the episode."""
-        self._watched[name] = info.alive_count
-        if not self._taking_states and all(self._watched.values()):
-            self._take_states()
+        self._alive[name] = info.alive_count
         if self._verdict is None and info.alive_count == 0 and info.alive_count_change < 0:
             self.get_logger().error(f'lost node {name}')
             self._finish(False, cause=f'lost_node:{name}')
+
+    def _on_silence_timer(self) -> None:
+        """A plant silent past ``silence_timeout`` whose liveliness is not held is lost (one
+        that is held lapses by itself if the plant died, naming it; silence alone is not a
+        death: a stalled graph waits for the launcher's timeout)."""
+        if (self._verdict is None and self._heard is not None and not self._alive.get(PLANT)
+                and time.monotonic() - self._heard > self._silence_timeout):
+            self.get_logger().error(f'lost node {PLANT} (no input for '
+                                    f'{self._silence_timeout:g} s, its liveliness never held)')
+            self._finish(False, cause=f'lost_node:{PLANT}')
 
     # --- judging, tick by tick in time order -----------------------------------------------
     def _run(self) -> None:

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-ParamValue = str | int | float | bool | list[str]
+ParamValue = str | int | float | bool
 
 
 @dataclass(frozen=True)
@@ -116,17 +116,10 @@ RECORDER = NodeSpec('episode_bags', 'recorder', (('output', RECORD), ('use_sim_t
 
 #: Every node of a motion-synchronisation episode, in start order: the recorder when the run
 #: records, the listeners, the plant last (it is the clock, and waits for the others).
-#: The nodes the monitor watches, every one but itself: it takes the states, and so lets tick 0
-#: go, only once it holds their liveliness (a node dead after tick 0 is then always named).
-WATCHED = ['ctc_controller', 'guidance', 'nav_noise', 'target_sim', 'state_publisher',
-           'plant_sim']
-
 EPISODE_GRAPH = (
     RECORDER,
     NodeSpec('episode_loop', 'episode_monitor', (
-        ('episode_file', EPISODE_FILE), ('result_file', RESULT_FILE), ('use_sim_time', True),
-        ('watch_nodes', IfRecording([RECORDER.node_name, *WATCHED], WATCHED)),
-        ('wait_for_watched', True))),
+        ('episode_file', EPISODE_FILE), ('result_file', RESULT_FILE), ('use_sim_time', True))),
     NodeSpec('ctc_controller', 'ctc_controller', (
         ('episode_file', EPISODE_FILE), ('use_sim_time', True), ('mode', MODE))),
     NodeSpec('drl_guidance', 'guidance', (

@@ -17,7 +17,7 @@ import pytest
 import yaml
 from episode_loop import compose
 from episode_loop.graph import EPISODE_NODES, EpisodeGraph
-from episode_loop.graph_nodes import ARGUMENTS, EPISODE_GRAPH, WATCHED, run_arguments
+from episode_loop.graph_nodes import ARGUMENTS, EPISODE_GRAPH
 from spacegnc_util.ros.topics import EPISODE_TOPICS, EVERY_NODE
 
 PACKAGE = Path(__file__).resolve().parents[2]
@@ -198,8 +198,7 @@ def test_spacegnc_launch_starts_the_episode_nodes_with_their_parameters():
         ('recorder', 'episode_bags', 'recorder',
          ['-p', 'output:=/bag', '-p', 'use_sim_time:=true']),
         ('episode_monitor', 'episode_loop', 'episode_monitor',
-         ['-p', episode, '-p', result, '-p', 'use_sim_time:=true',
-          '-p', f'watch_nodes:={["recorder", *WATCHED]}', '-p', 'wait_for_watched:=true']),
+         ['-p', episode, '-p', result, '-p', 'use_sim_time:=true']),
         ('ctc_controller', 'ctc_controller', 'ctc_controller',
          ['-p', episode, '-p', 'use_sim_time:=true', '-p', 'mode:=lockstep']),
         ('guidance', 'drl_guidance', 'guidance',
@@ -220,14 +219,6 @@ def test_spacegnc_launch_starts_the_episode_nodes_with_their_parameters():
         ('drl_guidance', 'guidance'), ('navigation', 'nav_noise'),
         ('target_sim', 'target_sim'), ('space_manipulator_dynamics', 'state_publisher'),
         ('space_manipulator_dynamics', 'plant_sim'))
-
-
-def test_the_monitor_watches_every_other_node_of_the_run():
-    for record in ('', '/bag'):
-        args = run_arguments('e.yaml', record=record)
-        running = {node.node_name for node in EPISODE_GRAPH if node.runs(args)}
-        (monitor,) = (node for node in EPISODE_GRAPH if node.node_name == 'episode_monitor')
-        assert set(monitor.resolved(args)['watch_nodes']) == running - {'episode_monitor'}
 
 
 def test_every_topic_is_published_by_a_node_of_the_table():
