@@ -21,7 +21,13 @@ updates before the actors move (a random critic's advantages would first undo th
 Options not in the paper, for fine-tuning under the evaluation's conditions: ``--heard-noise``
 (white noise on what the agents hear of each other, :class:`.core.train_sim.TrainingSim`) and
 ``--action-penalty`` (Table V's P, 100, replaced in every stage; eq. (3)'s a^T P a on the force
-in N is at most 0.005 per step at P = 100, too small to shape fuel use).
+in N is at most 0.005 per step at P = 100, too small to shape fuel use). For fuel (Table XII):
+``--fuel-l1 W`` adds ``-W (|f_x| + |f_y|) period`` to every step's reward (per N s, the fuel
+table's own integral, on the sampled command), and ``--mean-fuel-l1 B`` adds
+``B mean(|mu_x| + |mu_y|)`` over the undocked agents of each minibatch to the loss, with ``mu``
+the actor's deterministic command tanh(loc) in [-1, 1]: the deployed actor flies its mean, and
+a penalty that only the sampled command pays can be met by narrowing the distribution (four
+fine-tunes with a quadratic P left the deterministic fuel where it was).
 
 Every update writes ``log.csv`` (frames, stage, training and evaluation statistics) and a
 checkpoint (``checkpoint.pt``: networks, optimiser, counters); ``--resume`` continues from it.
@@ -78,7 +84,9 @@ from .env import DockingEnv
 from .figures import plot_training_curve
 
 LOG_COLUMNS = ('update', 'frames', 'wall_s', 'stage', 'lr', 'episodes', 'train_reward',
-               'train_docked', 'train_collided', 'eval_reward', 'eval_success')
+               'train_docked', 'train_collided', 'eval_reward', 'eval_success', 'eval_fuel')
+#: Index of the docked flag in the critic's per-agent state (:meth:`TrainingSim.state`).
+DOCKED_INDEX = 9
 
 
 @dataclass(frozen=True)
@@ -103,6 +111,8 @@ class TrainConfig:
     critic_warmup: int = 0           # updates training only the critic (for init from a folder)
     heard_noise: float = 0.0         # max sigma of the heard-position noise, m (not in the paper)
     action_penalty: float = 0.0      # P of eq. (3) in every stage; 0: Table V's
+    fuel_l1: float = 0.0             # reward per N s of Table XII's fuel, every stage (ours)
+    mean_fuel_l1: float = 0.0        # loss on the deterministic command's |mu_x| + |mu_y| (ours)
     bc_steps: int = 1500
     reward_scale: float = 0.01       # not in the paper: the loss sees r * scale (eq. 3 as is)
     stage_ends: tuple[int, ...] = ()   # cumulative frames ending each stage; (): paper's shares
@@ -124,7 +134,8 @@ class TrainConfig:
         if self.init not in ('lqr', 'random') and not Path(self.init).is_dir():
             raise ValueError(f"init: must be 'lqr', 'random' or a policy folder, got "
                              f'{self.init!r}')
-        for name in ('critic_warmup', 'heard_noise', 'action_penalty'):
+        for name in ('critic_warmup', 'heard_noise', 'action_penalty', 'fuel_l1',
+                     'mean_fuel_l1'):
             if not getattr(self, name) >= 0:
                 raise ValueError(f'{name}: must be >= 0, got {getattr(self, name)}')
 
@@ -242,10 +253,23 @@ def evaluation_reward(controller: PolicyController, task: TaskConfig, episodes: 
     return float(total.mean())
 
 
-def evaluation_success(controller: PolicyController, task: TaskConfig, episodes: int) -> float:
-    """Share of ``episodes`` fixed episodes docked in the evaluation simulator, Table X."""
+def evaluation_success(controller: PolicyController, task: TaskConfig, episodes: int
+                       ) -> tuple[float, float]:
+    """Share of ``episodes`` fixed episodes docked in the evaluation simulator, Table X, and the
+    chasers' mean fuel (N s) in the docked ones (nan if none)."""
     rows = evaluate(controller, list(range(10**9, 10**9 + episodes)), task, CommConfig())
-    return sum(r['success'] for r in rows) / len(rows)
+    fuel = [r[f'fuel_{i}'] for r in rows if r['success'] for i in range(N_AGENTS)]
+    return (sum(r['success'] for r in rows) / len(rows),
+            float(np.mean(fuel)) if fuel else float('nan'))
+
+
+def mean_fuel(policy: ProbabilisticActor, batch) -> torch.Tensor:
+    """Mean over the undocked agents of ``batch`` of the deterministic command's normalised
+    ``|mu_x| + |mu_y|`` (the loss term of ``--mean-fuel-l1``; differentiable)."""
+    loc, _ = policy.module[0].module(batch['agents', 'observation'])
+    active = 1.0 - batch['agents', 'state'][..., DOCKED_INDEX]
+    fuel = torch.tanh(loc[..., :2]).abs().sum(-1)
+    return (fuel * active).sum() / active.sum().clamp(min=1.0)
 
 
 # --- the run --------------------------------------------------------------------------------
@@ -312,6 +336,8 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
                 loss = terms['loss_critic']
                 if update >= cfg.critic_warmup:
                     loss = loss + terms['loss_objective'] + terms['loss_entropy']
+                    if cfg.mean_fuel_l1:
+                        loss = loss + cfg.mean_fuel_l1 * mean_fuel(policy, flat[idx])
                 optimiser.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(loss_module.parameters(), cfg.max_grad_norm)
@@ -320,12 +346,13 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         update += 1
         frames += data.numel()
         row = {'update': update, 'frames': frames, 'stage': stage.number,
-               'lr': lr, **episodes, 'eval_reward': '', 'eval_success': ''}
+               'lr': lr, **episodes, 'eval_reward': '', 'eval_success': '', 'eval_fuel': ''}
         if update % cfg.eval_every == 0 or update == cfg.updates:
             controller = PolicyController(export_actors(policy))
             row['eval_reward'] = evaluation_reward(controller, task, cfg.eval_episodes,
                                                    cfg.seed + 77)
-            row['eval_success'] = evaluation_success(controller, task, cfg.eval_episodes)
+            row['eval_success'], row['eval_fuel'] = evaluation_success(
+                controller, task, cfg.eval_episodes)
         wall += time.perf_counter() - start
         row['wall_s'] = round(wall, 1)
         rows.append(row)
@@ -342,10 +369,10 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
 
 
 def stage_reward(stage: Stage, cfg: TrainConfig) -> RewardConfig:
-    """The stage's reward weights, with ``cfg.action_penalty`` as P when set."""
-    if not cfg.action_penalty:
-        return stage.reward
-    return replace(stage.reward, p_action=cfg.action_penalty)
+    """The stage's reward weights, with ``cfg.action_penalty`` as P when set and
+    ``cfg.fuel_l1``'s fuel term."""
+    reward = replace(stage.reward, fuel_l1=cfg.fuel_l1)
+    return replace(reward, p_action=cfg.action_penalty) if cfg.action_penalty else reward
 
 
 def _save_checkpoint(path: Path, loss_module: ClipPPOLoss, optimiser: torch.optim.Optimizer,
@@ -435,7 +462,8 @@ def _handler(args: argparse.Namespace) -> int:
     rates = tuple(float(x) for x in args.learning_rates.split(',')) if args.learning_rates else ()
     cfg = TrainConfig(frames=args.frames, seed=args.seed, envs=args.envs, init=args.init,
                       critic_warmup=args.critic_warmup, heard_noise=args.heard_noise,
-                      action_penalty=args.action_penalty, stage_ends=ends,
+                      action_penalty=args.action_penalty, fuel_l1=args.fuel_l1,
+                      mean_fuel_l1=args.mean_fuel_l1, stage_ends=ends,
                       learning_rates=rates)
     folder = train(cfg, Path(args.out), resume=args.resume)
     print(f'actors, policy.yaml and curve.png in {folder}')
@@ -460,6 +488,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         '(velocities a quarter of it); default 0: the truth, as in the paper')
     parser.add_argument('--action-penalty', type=float, default=0.0, metavar='P',
                         help="eq. (3)'s P in every stage (default 0: Table V's 100)")
+    parser.add_argument('--fuel-l1', type=float, default=0.0, metavar='W',
+                        help="reward -W (|f_x| + |f_y|) period per step: Table XII's fuel in "
+                        'N s (default 0, as in the paper)')
+    parser.add_argument('--mean-fuel-l1', type=float, default=0.0, metavar='B',
+                        help='loss B mean(|mu_x| + |mu_y|) on the deterministic normalised '
+                        'command of the undocked agents (default 0)')
     parser.add_argument('--stage-ends', default='', metavar='F1,F2,F3,F4',
                         help='cumulative frames ending each curriculum stage (default: the '
                         "paper's shares of --frames)")

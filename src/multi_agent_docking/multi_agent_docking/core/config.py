@@ -104,6 +104,9 @@ class RewardConfig:
 
     :param k_position: K = k_position I2. :param k_angle: k. :param q_velocity: Q = q I2.
     :param p_action: P, on the commanded force/torque in N and N m.
+    :param fuel_l1: not in the paper (0 there): weight per N s of Table XII's fuel
+        ``(|f_x| + |f_y|) period`` of the step's command, so the reward charges what the fuel
+        table measures; the quadratic ``a^T P a`` is nearly free at small thrust.
     :param dock_bonus: once, when an agent docks. :param incentive_1: within 1 m of its port.
     :param incentive_2: added within 0.2 m.
     :param c_target: C_target. :param c_inter: C_inter.
@@ -116,6 +119,7 @@ class RewardConfig:
     k_angle: float = 0.5
     q_velocity: float = 200.0
     p_action: float = 100.0
+    fuel_l1: float = 0.0
     dock_bonus: float = 600.0
     incentive_1: float = 0.5
     incentive_2: float = 1.0
@@ -128,7 +132,7 @@ class RewardConfig:
     r_h_episode: float = -1.0
 
     def __post_init__(self) -> None:
-        for name in ('k_position', 'k_angle', 'q_velocity', 'p_action', 'dock_bonus',
+        for name in ('k_position', 'k_angle', 'q_velocity', 'p_action', 'fuel_l1', 'dock_bonus',
                      'incentive_1', 'incentive_2', 'c_target', 'c_inter'):
             require_non_negative(name, getattr(self, name))
         require(0 < self.r_h_target < self.r_s_target, 'r_s_target',

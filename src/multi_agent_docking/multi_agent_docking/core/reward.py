@@ -2,8 +2,9 @@
 
 ``r_i = -r_rel^T K r_rel - k theta_rel^2 - v_rel^T Q v_rel - a^T P a + incentives (4)
 + docking bonus + Gamma_target + Gamma_inter``, on the state at the end of a control step, with
-``a`` the commanded force/torque in N and N m. An agent that docked in an earlier step is
-attached to its port and gets 0; the step it docks in, it gets its terms and the bonus.
+``a`` the commanded force/torque in N and N m; plus, ours, ``-fuel_l1 (|f_x| + |f_y|) period``,
+Table XII's fuel of the step (0 by default, as in the paper). An agent that docked in an earlier
+step is attached to its port and gets 0; the step it docks in, it gets its terms and the bonus.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ def penalty_shape(distance: torch.Tensor, hard: float, soft: float) -> torch.Ten
 def reward_terms(rel_position: torch.Tensor, rel_velocity: torch.Tensor,
                  theta_rel: torch.Tensor, action: torch.Tensor, centre_distance: torch.Tensor,
                  pair_distance: torch.Tensor, just_docked: torch.Tensor,
-                 cfg: RewardConfig) -> dict[str, torch.Tensor]:
+                 cfg: RewardConfig, period: float = 1.0) -> dict[str, torch.Tensor]:
     """Each term of eq. (3) per agent ``(B, N)``.
 
     :param rel_position, rel_velocity: agent relative to its port ``(B, N, 2)``.
@@ -31,6 +32,7 @@ def reward_terms(rel_position: torch.Tensor, rel_velocity: torch.Tensor,
     :param centre_distance: agent to target centre ``(B, N)``, m.
     :param pair_distance: ``(B, N, N)`` with ``inf`` on the diagonal.
     :param just_docked: ``(B, N)`` bool, docked during this step.
+    :param period: the control period the command is held for, s (Table III's 1 s).
     """
     distance = torch.linalg.vector_norm(rel_position, dim=-1)
     incentive = torch.where(distance <= 1.0, cfg.incentive_1, 0.0) + torch.where(
@@ -40,6 +42,7 @@ def reward_terms(rel_position: torch.Tensor, rel_velocity: torch.Tensor,
         'angle': -cfg.k_angle * theta_rel ** 2,
         'velocity': -cfg.q_velocity * (rel_velocity ** 2).sum(-1),
         'fuel': -cfg.p_action * (action ** 2).sum(-1),
+        'fuel_l1': -cfg.fuel_l1 * action[..., :2].abs().sum(-1) * period,
         'incentive': incentive.to(distance.dtype),
         'dock_bonus': cfg.dock_bonus * just_docked.to(distance.dtype),
         'target_collision': -cfg.c_target * penalty_shape(centre_distance, cfg.r_h_target,

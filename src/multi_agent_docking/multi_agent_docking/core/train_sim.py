@@ -141,7 +141,7 @@ class TrainingSim:
         terms = reward_terms(port_p - self.position, port_v - self.velocity,
                              wrap_angle(self.theta_t[:, None] - self.theta), command,
                              torch.linalg.vector_norm(self.position, dim=-1),
-                             pair_distances(self.position), just_docked, cfg)
+                             pair_distances(self.position), just_docked, cfg, task.period)
         reward = total_reward(terms, active)
         collided = hit_target | hit_agent
         terminated = collided | self.docked.all(-1)

@@ -111,6 +111,19 @@ def test_reward_terms_with_table_v_weights():
     assert float(inactive.abs().sum()) == 0.0
 
 
+def test_l1_fuel_term_is_table_xii_fuel_of_the_step():
+    """-W (|f_x| + |f_y|) period: the fuel table's integral, torque excluded, 0 by default."""
+    action = torch.tensor([[[0.005, -0.002, 5e-5]] * 3])
+    args = (torch.zeros(1, 3, 2), torch.zeros(1, 3, 2), torch.zeros(1, 3), action,
+            torch.full((1, 3), 1.02), torch.full((1, 3, 3), math.inf),
+            torch.zeros(1, 3, dtype=torch.bool))
+    assert float(reward_terms(*args, RewardConfig())['fuel_l1'].abs().sum()) == 0.0
+    terms = reward_terms(*args, RewardConfig(fuel_l1=1000.0), period=0.5)
+    torch.testing.assert_close(terms['fuel_l1'], torch.full((1, 3), -1000.0 * 0.007 * 0.5))
+    with pytest.raises(ValueError, match='fuel_l1'):
+        RewardConfig(fuel_l1=-1.0)
+
+
 def test_pair_distances_ignore_self():
     d = pair_distances(torch.tensor([[[0.0, 0.0], [3.0, 4.0], [0.0, 1.0]]]))
     assert d[0, 0, 0] == math.inf and float(d[0, 0, 1]) == 5.0 and float(d[0, 0, 2]) == 1.0

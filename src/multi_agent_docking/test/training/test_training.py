@@ -1,6 +1,7 @@
 """A tiny MAPPO run executes, checkpoints, resumes and exports loadable actors."""
 
 import csv
+import math
 
 import pytest
 import torch
@@ -8,9 +9,11 @@ from multi_agent_docking.core.config import TaskConfig, stage_at
 from multi_agent_docking.core.policy import PolicyController, load_actor
 from multi_agent_docking.env import DockingEnv
 from multi_agent_docking.training import (
+    DOCKED_INDEX,
     TrainConfig,
     build_networks,
     export_actors,
+    mean_fuel,
     stage_reward,
     train,
 )
@@ -98,3 +101,39 @@ def test_fine_tuning_options_are_checked_and_applied():
     stage = stage_at(1.0)
     assert stage_reward(stage, TrainConfig()) == stage.reward
     assert stage_reward(stage, TrainConfig(action_penalty=3e3)).p_action == 3e3
+
+
+def test_fuel_options_are_checked_and_reach_the_reward():
+    for name in ('fuel_l1', 'mean_fuel_l1'):
+        with pytest.raises(ValueError, match=name):
+            TrainConfig(**{name: -1.0})
+    stage = stage_at(1.0)
+    assert stage_reward(stage, TrainConfig(fuel_l1=500.0)).fuel_l1 == 500.0
+    assert stage_reward(stage, TrainConfig(fuel_l1=500.0, action_penalty=3e3)).p_action == 3e3
+
+
+def test_mean_fuel_is_the_deterministic_command_of_the_undocked_agents():
+    policy, _ = build_networks()
+    env = DockingEnv(6, TaskConfig(), stage_at(0.0).reward, 0)
+    td = env.reset()
+    mu = PolicyController(export_actors(policy))(td['agents', 'observation'])
+    fuel = mu[..., :2].abs().sum(-1)
+    torch.testing.assert_close(mean_fuel(policy, td), fuel.mean())
+    td['agents', 'state'][:, 0, DOCKED_INDEX] = 1.0          # agent 0 docked: not counted
+    torch.testing.assert_close(mean_fuel(policy, td), fuel[:, 1:].mean())
+    # its gradient lowers the deterministic command (what the deployed actor flies)
+    optimiser = torch.optim.SGD(policy.parameters(), lr=1e-3)
+    before = float(mean_fuel(policy, td))
+    for _ in range(3):
+        optimiser.zero_grad()
+        mean_fuel(policy, td).backward()
+        optimiser.step()
+    assert float(mean_fuel(policy, td)) < before
+
+
+def test_a_run_with_the_fuel_terms_logs_the_evaluation_fuel(tmp_path):
+    train(TrainConfig(frames=128, fuel_l1=1000.0, mean_fuel_l1=0.1, **TINY), tmp_path,
+          progress=False)
+    row = _rows(tmp_path / 'log.csv')[-1]
+    fuel = float(row['eval_fuel'])         # N s per chaser over the docked episodes; nan: none
+    assert math.isnan(fuel) if float(row['eval_success']) == 0.0 else fuel > 0.0
