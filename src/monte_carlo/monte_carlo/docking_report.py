@@ -78,7 +78,8 @@ def run_variant(variant: Variant, runs: int, seed: int, out: Path) -> tuple[list
     return read_rows(out / 'results.csv'), time.perf_counter() - start
 
 
-def _fuel(rows: list[dict], agent: int | str) -> float:
+def fuel_mean(rows: list[dict], agent: int | str) -> float:
+    """Mean of ``fuel_<agent>`` (an index or 'mean') over ``rows``, N s (nan for none)."""
     key = f'fuel_{agent}'
     return float(np.mean([float(r[key]) for r in rows])) if rows else math.nan
 
@@ -114,10 +115,11 @@ def summarise(results: dict[str, tuple[list[dict], float]], variants: Sequence[V
     for label, rows in (('MAPPO (successful episodes)', rl), ('LQR (docked, collisions '
                                                              'ignored)', lqr)):
         lines.append(f'| {label}, n = {len(rows)} | ' + ' | '.join(
-            f'{_fuel(rows, i):.3f}' for i in range(N_AGENTS)) + f' | {_fuel(rows, "mean"):.3f} |')
+            f'{fuel_mean(rows, i):.3f}' for i in range(N_AGENTS))
+            + f' | {fuel_mean(rows, "mean"):.3f} |')
     lines.append('| relative change | ' + ' | '.join(
-        f'{100 * (_fuel(rl, i) / _fuel(lqr, i) - 1):+.1f} %' for i in range(N_AGENTS))
-        + f' | {100 * (_fuel(rl, "mean") / _fuel(lqr, "mean") - 1):+.1f} % |')
+        f'{100 * (fuel_mean(rl, i) / fuel_mean(lqr, i) - 1):+.1f} %' for i in range(N_AGENTS))
+        + f' | {100 * (fuel_mean(rl, "mean") / fuel_mean(lqr, "mean") - 1):+.1f} % |')
     return '\n'.join(lines) + '\n'
 
 

@@ -76,3 +76,31 @@ def plot_trajectories(paths: np.ndarray, path: Path, title: str) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_fuel_tradeoff(rows: Sequence[dict], path: Path, fuel_goal: float = 20.0,
+                       success_goal: float = 99.5) -> Path:
+    """Success against fuel over the LQR's, one labelled point per set of actors, for Table X
+    links and for 0.2 m noise, with the goals as lines (so a user can pick a point).
+
+    :param rows: ``label``, ``fuel_vs_lqr`` (%), ``success`` and ``success_noise_0.2`` (%).
+    """
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fuel = [r['fuel_vs_lqr'] for r in rows]
+    for key, marker, what in (('success', 'o', 'Table X links'),
+                              ('success_noise_0.2', 's', 'position noise 0.2 m')):
+        ax.plot(fuel, [r[key] for r in rows], marker, label=what)
+    for r in rows:
+        ax.annotate(r['label'], (r['fuel_vs_lqr'], r['success']), fontsize=7,
+                    xytext=(3, 3), textcoords='offset points')
+    ax.axvline(fuel_goal, color='C3', ls='--', lw=0.8, label=f'fuel goal +{fuel_goal:.0f} %')
+    ax.axhline(success_goal, color='C2', ls='--', lw=0.8, label=f'success goal {success_goal} %')
+    ax.set_xlabel('fuel over the LQR, omega = 0, successful episodes (%)')
+    ax.set_ylabel('success (%)')
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
