@@ -42,17 +42,20 @@ def _successes(rows: list[dict]) -> list[dict]:
     return [r for r in rows if r['success'] == 'True']
 
 
-def sweep(policies: list[str], runs: int, seed: int, out: Path) -> list[dict]:
+def sweep(policies: list[str], runs: int, seed: int, out: Path, workers: int = 2
+          ) -> list[dict]:
     """One row per policy folder (see :data:`COLUMNS`); percentages in %."""
     variants = {v.name: v for v in VARIANTS}
-    lqr_rows, _ = run_variant(variants['fuel_lqr'], runs, seed, out / 'lqr' / 'fuel_lqr')
+    lqr_rows, _ = run_variant(variants['fuel_lqr'], runs, seed, out / 'lqr' / 'fuel_lqr',
+                              workers)
     lqr_fuel = fuel_mean(_successes(lqr_rows), 'mean')
     table = []
     for policy in policies:
         folder = shipped_policy() if policy == 'mappo' else Path(policy)
         label = 'shipped' if policy == 'mappo' else folder.parent.name
         results = {name: run_variant(replace(variants[name], guidance=str(folder)), runs,
-                                     seed, out / label / name)[0] for name in SWEPT}
+                                     seed, out / label / name, workers)[0]
+                   for name in SWEPT}
         main = success_rate(len(_successes(results['main'])), len(results['main']))
         noise = success_rate(len(_successes(results['noise_0.2'])), len(results['noise_0.2']))
         fuel = fuel_mean(_successes(results['fuel_mappo']), 'mean')
@@ -86,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--runs', type=int, default=2000)
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--out', default='results/docking_fuel_sweep')
+    parser.add_argument('--workers', type=int, default=2, help='local worker processes')
     args = parser.parse_args(argv)
     for policy in args.policies:
         if policy != 'mappo' and not (Path(policy) / 'policy.yaml').is_file():
@@ -93,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    table = sweep(args.policies, args.runs, args.seed, out)
+    table = sweep(args.policies, args.runs, args.seed, out, args.workers)
     write(table, args.runs, args.seed, out)
     print((out / 'sweep.md').read_text())
     return 0

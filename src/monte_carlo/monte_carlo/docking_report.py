@@ -70,11 +70,12 @@ VARIANTS = (
 )
 
 
-def run_variant(variant: Variant, runs: int, seed: int, out: Path) -> tuple[list[dict], float]:
+def run_variant(variant: Variant, runs: int, seed: int, out: Path, workers: int = 2
+                ) -> tuple[list[dict], float]:
     campaign = load_campaign('docking', seed=seed, guidance=variant.guidance,
                              values=dict(variant.values))
     start = time.perf_counter()
-    run_campaign(campaign, out, Options(runs=runs, workers=2, progress=False))
+    run_campaign(campaign, out, Options(runs=runs, workers=workers, progress=False))
     return read_rows(out / 'results.csv'), time.perf_counter() - start
 
 
@@ -142,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--out', default='results/docking')
     parser.add_argument('--policy', default='mappo', metavar='DIR',
                         help='actors of the MAPPO rows (default: the shipped ones)')
+    parser.add_argument('--workers', type=int, default=2, help='local worker processes')
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     out = Path(args.out)
@@ -151,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     for variant in variants:
         print(f'{variant.what}: {variant.command(args.runs, args.seed, out)}', flush=True)
         results[variant.name] = run_variant(variant, args.runs, args.seed,
-                                            out / f'docking_{variant.name}')
+                                            out / f'docking_{variant.name}', args.workers)
     text = summarise(results, variants, args.runs, args.seed, out)
     trajectories(out, args.policy)
     (out / 'summary.md').write_text(text)

@@ -12,6 +12,15 @@ from spacegnc_util.plotting import pyplot as plt
 from .core.config import PORTS_0
 
 
+def _save(fig, path: Path) -> Path:
+    """Lay out, write (PNG, 120 dpi; the folder made) and close ``fig``."""
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def plot_training_curve(rows: Sequence[dict], path: Path) -> Path:
     """Mean evaluation episode reward and evaluation success against frames."""
     evals = [r for r in rows if r.get('eval_reward') not in ('', None)]
@@ -28,11 +37,7 @@ def plot_training_curve(rows: Sequence[dict], path: Path) -> Path:
     bottom.set_xlabel('frames')
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_min_distance(distances: Sequence[float], path: Path, danger: float = 0.2) -> Path:
@@ -46,11 +51,7 @@ def plot_min_distance(distances: Sequence[float], path: Path, danger: float = 0.
     ax.set_ylabel('episodes')
     ax.set_title(f'{len(d)} episodes, mean {d.mean():.3f} m')
     ax.legend()
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_trajectories(paths: np.ndarray, path: Path, title: str) -> Path:
@@ -71,11 +72,7 @@ def plot_trajectories(paths: np.ndarray, path: Path, title: str) -> Path:
     ax.set_ylabel('y (m)')
     ax.set_title(title)
     ax.legend(loc='upper right', fontsize=8)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_fuel_tradeoff(rows: Sequence[dict], path: Path, fuel_goal: float = 20.0,
@@ -99,8 +96,4 @@ def plot_fuel_tradeoff(rows: Sequence[dict], path: Path, fuel_goal: float = 20.0
     ax.set_ylabel('success (%)')
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

@@ -27,7 +27,9 @@ table's own integral, on the sampled command), and ``--mean-fuel-l1 B`` adds
 ``B mean(|mu_x| + |mu_y|)`` over the undocked agents of each minibatch to the loss, with ``mu``
 the actor's deterministic command tanh(loc) in [-1, 1]: the deployed actor flies its mean, and
 a penalty that only the sampled command pays can be met by narrowing the distribution (four
-fine-tunes with a quadratic P left the deterministic fuel where it was).
+fine-tunes with a quadratic P left the deterministic fuel where it was). ``--fuel-clearance D``
+leaves out of that loss the agents whose nearest heard neighbour is within D m, so the pressure
+falls on the transit and not on the avoidance manoeuvres (unmasked, it cost collisions first).
 
 Every update writes ``log.csv`` (frames, stage, training and evaluation statistics) and a
 checkpoint (``checkpoint.pt``: networks, optimiser, counters); ``--resume`` continues from it.
@@ -87,6 +89,8 @@ LOG_COLUMNS = ('update', 'frames', 'wall_s', 'stage', 'lr', 'episodes', 'train_r
                'train_docked', 'train_collided', 'eval_reward', 'eval_success', 'eval_fuel')
 #: Index of the docked flag in the critic's per-agent state (:meth:`TrainingSim.state`).
 DOCKED_INDEX = 9
+#: The nearest heard neighbour's relative position in the observation, m (scale 1).
+NEIGHBOUR_SLICE = slice(6, 8)
 
 
 @dataclass(frozen=True)
@@ -113,6 +117,7 @@ class TrainConfig:
     action_penalty: float = 0.0      # P of eq. (3) in every stage; 0: Table V's
     fuel_l1: float = 0.0             # reward per N s of Table XII's fuel, every stage (ours)
     mean_fuel_l1: float = 0.0        # loss on the deterministic command's |mu_x| + |mu_y| (ours)
+    fuel_clearance: float = 0.0      # ... only for agents whose nearest neighbour is beyond, m
     bc_steps: int = 1500
     reward_scale: float = 0.01       # not in the paper: the loss sees r * scale (eq. 3 as is)
     stage_ends: tuple[int, ...] = ()   # cumulative frames ending each stage; (): paper's shares
@@ -135,7 +140,7 @@ class TrainConfig:
             raise ValueError(f"init: must be 'lqr', 'random' or a policy folder, got "
                              f'{self.init!r}')
         for name in ('critic_warmup', 'heard_noise', 'action_penalty', 'fuel_l1',
-                     'mean_fuel_l1'):
+                     'mean_fuel_l1', 'fuel_clearance'):
             if not getattr(self, name) >= 0:
                 raise ValueError(f'{name}: must be >= 0, got {getattr(self, name)}')
 
@@ -263,11 +268,14 @@ def evaluation_success(controller: PolicyController, task: TaskConfig, episodes:
             float(np.mean(fuel)) if fuel else float('nan'))
 
 
-def mean_fuel(policy: ProbabilisticActor, batch) -> torch.Tensor:
-    """Mean over the undocked agents of ``batch`` of the deterministic command's normalised
-    ``|mu_x| + |mu_y|`` (the loss term of ``--mean-fuel-l1``; differentiable)."""
-    loc, _ = policy.module[0].module(batch['agents', 'observation'])
-    active = 1.0 - batch['agents', 'state'][..., DOCKED_INDEX]
+def mean_fuel(policy: ProbabilisticActor, batch, clearance: float = 0.0) -> torch.Tensor:
+    """Mean over the undocked agents of ``batch`` whose nearest heard neighbour is farther than
+    ``clearance`` (m) of the deterministic command's normalised ``|mu_x| + |mu_y|`` (the loss
+    term of ``--mean-fuel-l1``; differentiable)."""
+    obs = batch['agents', 'observation']
+    loc, _ = policy.module[0].module(obs)
+    neighbour = torch.linalg.vector_norm(obs[..., NEIGHBOUR_SLICE], dim=-1)
+    active = (1.0 - batch['agents', 'state'][..., DOCKED_INDEX]) * (neighbour > clearance)
     fuel = torch.tanh(loc[..., :2]).abs().sum(-1)
     return (fuel * active).sum() / active.sum().clamp(min=1.0)
 
@@ -337,7 +345,8 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
                 if update >= cfg.critic_warmup:
                     loss = loss + terms['loss_objective'] + terms['loss_entropy']
                     if cfg.mean_fuel_l1:
-                        loss = loss + cfg.mean_fuel_l1 * mean_fuel(policy, flat[idx])
+                        loss = loss + cfg.mean_fuel_l1 * mean_fuel(policy, flat[idx],
+                                                                   cfg.fuel_clearance)
                 optimiser.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(loss_module.parameters(), cfg.max_grad_norm)
@@ -463,7 +472,8 @@ def _handler(args: argparse.Namespace) -> int:
     cfg = TrainConfig(frames=args.frames, seed=args.seed, envs=args.envs, init=args.init,
                       critic_warmup=args.critic_warmup, heard_noise=args.heard_noise,
                       action_penalty=args.action_penalty, fuel_l1=args.fuel_l1,
-                      mean_fuel_l1=args.mean_fuel_l1, stage_ends=ends,
+                      mean_fuel_l1=args.mean_fuel_l1, fuel_clearance=args.fuel_clearance,
+                      stage_ends=ends,
                       learning_rates=rates)
     folder = train(cfg, Path(args.out), resume=args.resume)
     print(f'actors, policy.yaml and curve.png in {folder}')
@@ -494,6 +504,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument('--mean-fuel-l1', type=float, default=0.0, metavar='B',
                         help='loss B mean(|mu_x| + |mu_y|) on the deterministic normalised '
                         'command of the undocked agents (default 0)')
+    parser.add_argument('--fuel-clearance', type=float, default=0.0, metavar='D',
+                        help='--mean-fuel-l1 only for agents whose nearest heard neighbour is '
+                        'farther than D m (default 0: all undocked agents)')
     parser.add_argument('--stage-ends', default='', metavar='F1,F2,F3,F4',
                         help='cumulative frames ending each curriculum stage (default: the '
                         "paper's shares of --frames)")

@@ -10,6 +10,7 @@ from multi_agent_docking.core.policy import PolicyController, load_actor
 from multi_agent_docking.env import DockingEnv
 from multi_agent_docking.training import (
     DOCKED_INDEX,
+    NEIGHBOUR_SLICE,
     TrainConfig,
     build_networks,
     export_actors,
@@ -104,7 +105,7 @@ def test_fine_tuning_options_are_checked_and_applied():
 
 
 def test_fuel_options_are_checked_and_reach_the_reward():
-    for name in ('fuel_l1', 'mean_fuel_l1'):
+    for name in ('fuel_l1', 'mean_fuel_l1', 'fuel_clearance'):
         with pytest.raises(ValueError, match=name):
             TrainConfig(**{name: -1.0})
     stage = stage_at(1.0)
@@ -121,6 +122,12 @@ def test_mean_fuel_is_the_deterministic_command_of_the_undocked_agents():
     torch.testing.assert_close(mean_fuel(policy, td), fuel.mean())
     td['agents', 'state'][:, 0, DOCKED_INDEX] = 1.0          # agent 0 docked: not counted
     torch.testing.assert_close(mean_fuel(policy, td), fuel[:, 1:].mean())
+    # agent 1 hears its nearest neighbour 1 cm away: inside a 0.1 m clearance, not counted
+    near = td.clone()
+    near['agents', 'observation'][:, 1, NEIGHBOUR_SLICE] = torch.tensor([0.01, 0.0])
+    mu_near = PolicyController(export_actors(policy))(near['agents', 'observation'])
+    torch.testing.assert_close(mean_fuel(policy, near, clearance=0.1),
+                               mu_near[:, 2, :2].abs().sum(-1).mean())
     # its gradient lowers the deterministic command (what the deployed actor flies)
     optimiser = torch.optim.SGD(policy.parameters(), lr=1e-3)
     before = float(mean_fuel(policy, td))
