@@ -70,15 +70,17 @@ VARIANTS = (
 )
 
 
-def run_variant(variant: Variant, runs: int, seed: int, out: Path) -> tuple[list[dict], float]:
+def run_variant(variant: Variant, runs: int, seed: int, out: Path, workers: int = 2
+                ) -> tuple[list[dict], float]:
     campaign = load_campaign('docking', seed=seed, guidance=variant.guidance,
                              values=dict(variant.values))
     start = time.perf_counter()
-    run_campaign(campaign, out, Options(runs=runs, workers=2, progress=False))
+    run_campaign(campaign, out, Options(runs=runs, workers=workers, progress=False))
     return read_rows(out / 'results.csv'), time.perf_counter() - start
 
 
-def _fuel(rows: list[dict], agent: int | str) -> float:
+def fuel_mean(rows: list[dict], agent: int | str) -> float:
+    """Mean of ``fuel_<agent>`` (an index or 'mean') over ``rows``, N s (nan for none)."""
     key = f'fuel_{agent}'
     return float(np.mean([float(r[key]) for r in rows])) if rows else math.nan
 
@@ -114,10 +116,11 @@ def summarise(results: dict[str, tuple[list[dict], float]], variants: Sequence[V
     for label, rows in (('MAPPO (successful episodes)', rl), ('LQR (docked, collisions '
                                                              'ignored)', lqr)):
         lines.append(f'| {label}, n = {len(rows)} | ' + ' | '.join(
-            f'{_fuel(rows, i):.3f}' for i in range(N_AGENTS)) + f' | {_fuel(rows, "mean"):.3f} |')
+            f'{fuel_mean(rows, i):.3f}' for i in range(N_AGENTS))
+            + f' | {fuel_mean(rows, "mean"):.3f} |')
     lines.append('| relative change | ' + ' | '.join(
-        f'{100 * (_fuel(rl, i) / _fuel(lqr, i) - 1):+.1f} %' for i in range(N_AGENTS))
-        + f' | {100 * (_fuel(rl, "mean") / _fuel(lqr, "mean") - 1):+.1f} % |')
+        f'{100 * (fuel_mean(rl, i) / fuel_mean(lqr, i) - 1):+.1f} %' for i in range(N_AGENTS))
+        + f' | {100 * (fuel_mean(rl, "mean") / fuel_mean(lqr, "mean") - 1):+.1f} % |')
     return '\n'.join(lines) + '\n'
 
 
@@ -140,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--out', default='results/docking')
     parser.add_argument('--policy', default='mappo', metavar='DIR',
                         help='actors of the MAPPO rows (default: the shipped ones)')
+    parser.add_argument('--workers', type=int, default=2, help='local worker processes')
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     out = Path(args.out)
@@ -149,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     for variant in variants:
         print(f'{variant.what}: {variant.command(args.runs, args.seed, out)}', flush=True)
         results[variant.name] = run_variant(variant, args.runs, args.seed,
-                                            out / f'docking_{variant.name}')
+                                            out / f'docking_{variant.name}', args.workers)
     text = summarise(results, variants, args.runs, args.seed, out)
     trajectories(out, args.policy)
     (out / 'summary.md').write_text(text)
