@@ -22,6 +22,10 @@ keys:
   python3-tqdm: {pip: tqdm, imports: [tqdm], defined_by: rosdistro}
   # a Jazzy package (ros-jazzy-pinocchio); on pip the wheel is called pin
   pinocchio: {pip: pin, imports: [pinocchio], defined_by: rosdistro}
+  # a Jazzy package (ros-jazzy-coal); pin's wheel depends on the coal wheel
+  coal: {pip: coal, imports: [coal], defined_by: rosdistro}
+  # a Jazzy package (ros-jazzy-proxsuite): the safety filter's QP solver
+  proxsuite: {pip: proxsuite, imports: [proxsuite], defined_by: rosdistro}
   python3-torch: {pip: torch, imports: [torch], defined_by: rosdistro}
   python3-gymnasium-pip: {pip: gymnasium, imports: [gymnasium], defined_by: rosdistro}
   python3-stable-baselines3-pip: {pip: stable-baselines3, imports: [stable_baselines3],

@@ -20,6 +20,8 @@
   <exec_depend>navigation</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>pinocchio</exec_depend>
+  <exec_depend>proxsuite</exec_depend>
+  <exec_depend>coal</exec_depend>
   <exec_depend>python3-gymnasium-pip</exec_depend>
 
   <exec_depend>rclpy</exec_depend>

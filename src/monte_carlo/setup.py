@@ -28,6 +28,7 @@ setup(
             'report = monte_carlo.campaign_command:register_report',
         ],
         'spacegnc.systems': ['motion_sync = monte_carlo.motion_sync_system:SYSTEM',
-                             'post_grasp = monte_carlo.post_grasp_system:SYSTEM'],
+                             'post_grasp = monte_carlo.post_grasp_system:SYSTEM',
+                             'capture = monte_carlo.capture_system:SYSTEM'],
     },
 )

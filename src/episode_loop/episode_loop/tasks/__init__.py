@@ -10,6 +10,7 @@ from ..core.task import Task
 TASKS = {
     'motion_sync': 'episode_loop.tasks.motion_sync:TASK',
     'post_grasp': 'episode_loop.tasks.post_grasp:TASK',
+    'capture': 'episode_loop.tasks.capture:TASK',
 }
 
 

@@ -1,0 +1,154 @@
+"""Guidance for paper 003's capture: what the coal distances say about a joint-rate command, the
+classical resolved-rate law with a repulsive term, and the wrapper that puts the safety filter
+(:mod:`.safety_filter`) behind any law.
+
+Notation: ``u`` (3,) the arm's joint rates (the action), ``d_k`` the signed distance of pair k
+(arm shape first), ``n_k`` the unit normal from the arm shape's witness point ``a_k`` to the
+other's ``b_k``. With the base's motion left out (free flying it is held; free floating the
+1000 kg base moves ~2 % of the arm's motion), ``d_k`` changes as ::
+
+    d'_k = n_k . (v(b_k) - v(a_k)) = g_k u + drift_k
+    g_k = n_k^T (J_b[:, arm] - J_a[:, arm])     (J_b = 0 for the base box and the target)
+    drift_k = n_k . (v_t + w_t x (b_k - r_t))   (the target's motion; 0 for base and links)
+
+The target's pose and twist come from navigation's goal: the goal is the grasp point rigid
+with the target, with the target's axes (standoff 0), so ``oMt = oMg * (I, -grasp_t)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from episode_loop.core.nav_state import NavState
+from episode_loop.tasks.capture import CaptureScenario, collision_scene
+from numpy.typing import NDArray
+from space_manipulator_dynamics.core.collision import Distances
+from spacegnc_util.core.validation import require_non_negative, require_positive
+
+Vector = NDArray[np.float64]
+Matrix = NDArray[np.float64]
+
+
+class PairRates(NamedTuple):
+    """The distances at one navigation state and how the joint rates move them.
+
+    :param distances: every pair's coal distances.
+    :param gradient: (p, 3) ``g_k``: d'_k per joint rate.
+    :param drift: (p,) ``drift_k``: d'_k from the target's motion alone, m/s.
+    :param ee: (3,) ee position, world.  :param ee_jacobian: (3, 3) over the arm joints.
+    """
+
+    distances: Distances
+    gradient: Matrix
+    drift: Vector
+    ee: Vector
+    ee_jacobian: Matrix
+
+
+class CaptureGeometry:
+    """The guidance side's collision scene (the controller's model) read at a navigation state.
+
+    :param scenario: gives the target's boxes, the grasp point in the target frame and the
+        model guidance believes in (``ctc.model``).
+    """
+
+    def __init__(self, scenario: CaptureScenario) -> None:
+        self.scene = collision_scene(scenario, scenario.ctc.model)
+        self.model = self.scene.model
+        self._ee_frame = self.model.getFrameId(scenario.ctc.model.ee_frame)
+        self._target_in_goal = pin.SE3(np.eye(3), -scenario.grasp_in_target)
+        self._arm = slice(6, self.model.nv)
+        self._cached: tuple[float, PairRates] | None = None
+
+    def at(self, nav: NavState) -> PairRates:
+        """:class:`PairRates` at ``nav`` (computed once per navigation time)."""
+        if self._cached is not None and self._cached[0] == nav.t:
+            return self._cached[1]
+        target = nav.goal * self._target_in_goal
+        distances = self.scene.update(nav.q, target)
+        velocity, omega = nav.goal_twist[:3], nav.goal_twist[3:]
+        gradient = np.zeros((len(self.scene.pairs), self.model.nv - 6))
+        drift = np.zeros(len(self.scene.pairs))
+        for k, (arm, other) in enumerate(self.scene.pairs):
+            normal = distances.normal[k]
+            row = -normal @ self.scene.point_jacobian(arm, distances.point_arm[k])[:, self._arm]
+            if other in self.scene.link_joints:
+                row += normal @ self.scene.point_jacobian(
+                    other, distances.point_other[k])[:, self._arm]
+            elif other != 'base_link':
+                # the target point's velocity: the goal's twist moved to b_k (rigid body)
+                lever = distances.point_other[k] - nav.goal.translation
+                drift[k] = normal @ (velocity + np.cross(omega, lever))
+            gradient[k] = row
+        ee_jacobian = pin.computeFrameJacobian(self.model, self.scene.data, nav.q, self._ee_frame,
+                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        ee = pin.updateFramePlacement(self.model, self.scene.data, self._ee_frame)
+        result = PairRates(distances, gradient, drift, ee.translation.copy(),
+                           ee_jacobian[:3, self._arm])
+        self._cached = (nav.t, result)
+        return result
+
+
+@dataclass(frozen=True)
+class ResolvedRateConfig:
+    """The classical capture law (resolved rate + repulsion); numbers tuned on the paper cases.
+
+    :param gain: 1/s, ee velocity per m of grasp-point error.
+    :param max_ee_speed: m/s, the cap on that velocity.
+    :param damping: m, the damped least squares' lambda (the non-cooperative capture is near
+        full stretch, a singular configuration).
+    :param repulsion: m^2 rad^2/s, the potential's gain eta (0: no repulsive term).
+    :param influence: m, pairs closer than this repel.
+    :param rate_limit: rad/s, every joint's bound (the scenario's ``joint_rate_limit``).
+    """
+
+    gain: float = 1.5
+    max_ee_speed: float = 0.5
+    damping: float = 0.05
+    repulsion: float = 0.002
+    influence: float = 0.10
+    rate_limit: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ('gain', 'max_ee_speed', 'influence', 'rate_limit'):
+            require_positive(name, getattr(self, name))
+        for name in ('damping', 'repulsion'):
+            require_non_negative(name, getattr(self, name))
+
+
+class ResolvedRateGuidance:
+    """Joint rates that drive the ee to the moving grasp point, pushed off near obstacles.
+
+    ``u = J^T (J J^T + lambda^2 I)^-1 (v_g + K e) + sum_k eta (1/d_k - 1/d0) / d_k^2 g_k^T``
+    over the pairs with ``d_k < d0`` (the gradient of Khatib's potential ``eta/2 (1/d - 1/d0)^2``
+    in joint space), then scaled down uniformly to the rate limit.
+    """
+
+    def __init__(self, scenario: CaptureScenario, config: ResolvedRateConfig | None = None,
+                 geometry: CaptureGeometry | None = None) -> None:
+        self.config = config or ResolvedRateConfig(rate_limit=scenario.joint_rate_limit)
+        self.geometry = geometry or CaptureGeometry(scenario)
+
+    def __call__(self, nav: NavState) -> Vector:
+        cfg = self.config
+        state = self.geometry.at(nav)
+        error = nav.goal.translation - state.ee
+        pull = cfg.gain * error
+        speed = float(np.linalg.norm(pull))
+        if speed > cfg.max_ee_speed:
+            pull *= cfg.max_ee_speed / speed
+        jacobian = state.ee_jacobian
+        ee_velocity = nav.goal_twist[:3] + pull
+        rates = jacobian.T @ np.linalg.solve(
+            jacobian @ jacobian.T + cfg.damping ** 2 * np.eye(3), ee_velocity)
+        distance = state.distances.distance
+        near = distance < cfg.influence
+        if cfg.repulsion > 0.0 and np.any(near):
+            d = np.maximum(distance[near], 1e-3)
+            weights = cfg.repulsion * (1.0 / d - 1.0 / cfg.influence) / d ** 2
+            rates = rates + weights @ state.gradient[near]
+        peak = float(np.abs(rates).max())
+        return rates * (cfg.rate_limit / peak) if peak > cfg.rate_limit else rates

@@ -1,0 +1,21 @@
+# Paper 003, Table 5 (non-cooperative target drifting 0.1 m/s, spinning (0.5, 1, 0) deg/s),
+# free-flying base, randomised around the case
+# (episode_loop.tasks.capture Randomisation: CoM +-0.1 m, attitude +-10 deg, grasp point
+# +-5 cm on the target's x/y, drift speed 0.05-0.15 m/s and spin 0-1.5 deg/s when drifting;
+# draws that start in contact are drawn again). 200 steps of 0.1 s;
+# capture = ee within 5 cm of the grasp point with no contact before it.
+system: capture
+description: paper 003, noncooperative, free-flying base, randomised
+guidance: resolved_rate+filter
+seed: 3003
+runs: 1000
+fixed:
+  base_mode: free_flying
+  target_com: [0.85, -1.0, 0.85]
+  target_attitude_deg: [0.0, 0.0, 0.0]
+  target_velocity: [0.0, 0.1, 0.0]
+  target_omega_deg: [0.5, 1.0, 0.0]            # target frame
+  grasp_point: [0.75, -1.0, 1.05]
+  body: {name: body, size: [0.4, 0.5, 0.6], center: [0.22, 0.0, 0.0]}       # target frame
+  array: {name: array, size: [0.4, 1.0, 0.02], center: [0.22, -0.75, 0.0]}
+randomisation: {}
