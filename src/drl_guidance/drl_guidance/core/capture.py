@@ -63,12 +63,19 @@ class CaptureGeometry:
         self._arm = slice(6, self.model.nv)
         self._cached: tuple[float, PairRates] | None = None
 
+    def target_pose(self, nav: NavState) -> pin.SE3:
+        """``oMt`` from navigation's goal (see the module docstring)."""
+        return nav.goal * self._target_in_goal
+
+    def forget(self) -> None:
+        """Drop the cached read (benchmarks time the read itself)."""
+        self._cached = None
+
     def at(self, nav: NavState) -> PairRates:
         """:class:`PairRates` at ``nav`` (computed once per navigation time)."""
         if self._cached is not None and self._cached[0] == nav.t:
             return self._cached[1]
-        target = nav.goal * self._target_in_goal
-        distances = self.scene.update(nav.q, target)
+        distances = self.scene.update(nav.q, self.target_pose(nav))
         velocity, omega = nav.goal_twist[:3], nav.goal_twist[3:]
         gradient = np.zeros((len(self.scene.pairs), self.model.nv - 6))
         drift = np.zeros(len(self.scene.pairs))

@@ -26,10 +26,10 @@ from navigation.core.measurement import NavigationSetup, NavNoiseConfig
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 from space_manipulator_dynamics.core.collision import BoxObstacle, CollisionScene
-from space_manipulator_dynamics.core.config import ServicerConfig, resolve_urdf
+from space_manipulator_dynamics.core.config import BASE_MODES, ServicerConfig, resolve_urdf
 from space_manipulator_dynamics.core.model import ServicerModel, load_urdf_model
 from space_manipulator_dynamics.core.plant import PlantConfig, PlantSetup
-from spacegnc_util.core.validation import require, require_positive
+from spacegnc_util.core.validation import require, require_choice, require_positive
 from target_sim.core.dynamics import TargetConfig
 from target_sim.core.geometry import TargetGeometry
 from target_sim.core.setup import TargetSetup
@@ -94,10 +94,7 @@ class CaptureScenario(EpisodeTiming):
                 f'must be array, got {self.array.name!r}')
         require_positive('joint_rate_limit', self.joint_rate_limit)
         require_positive('capture_radius', self.capture_radius)
-        require(self.servicer.urdf == 'servicer_3dof', 'servicer.urdf',
-                "the capture task is paper 003's 3-DOF arm (servicer_3dof)")
-        require(self.ctc.model.mode == self.servicer.mode, 'ctc.model.mode',
-                f"must be the servicer's mode {self.servicer.mode!r}")
+        require_choice('base_mode', self.base_mode, BASE_MODES)
         self.check_timing()
         # The ee can reach the grasp point only if the last link's capsule (its tip 4 cm past
         # the ee) then clears the body: the point must lie this far outside the hull.
