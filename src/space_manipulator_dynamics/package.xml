@@ -29,6 +29,7 @@
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
 
+  <test_depend>python3-scipy</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
