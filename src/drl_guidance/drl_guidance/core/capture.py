@@ -110,19 +110,26 @@ class ResolvedRateConfig:
     :param repulsion: m^2 rad^2/s, the potential's gain eta (0: no repulsive term).
     :param influence: m, pairs closer than this repel.
     :param rate_limit: rad/s, every joint's bound (the scenario's ``joint_rate_limit``).
+    :param approach: m, the pre-grasp offset: the ee aims at the grasp point moved out along
+        the body's outward normal there by ``min(approach, approach_slope * lateral)``, where
+        ``lateral`` is the ee's distance from that normal line, so it arrives along the normal
+        instead of cutting across the hull (0: aim at the grasp point itself).
+    :param approach_slope: how fast that offset shrinks as the ee comes onto the normal line.
     """
 
     gain: float = 1.5
     max_ee_speed: float = 0.5
     damping: float = 0.05
     repulsion: float = 0.002
-    influence: float = 0.10
+    influence: float = 0.05
     rate_limit: float = 0.5
+    approach: float = 0.15
+    approach_slope: float = 1.5
 
     def __post_init__(self) -> None:
         for name in ('gain', 'max_ee_speed', 'influence', 'rate_limit'):
             require_positive(name, getattr(self, name))
-        for name in ('damping', 'repulsion'):
+        for name in ('damping', 'repulsion', 'approach', 'approach_slope'):
             require_non_negative(name, getattr(self, name))
 
 
@@ -131,18 +138,35 @@ class ResolvedRateGuidance:
 
     ``u = J^T (J J^T + lambda^2 I)^-1 (v_g + K e) + sum_k eta (1/d_k - 1/d0) / d_k^2 g_k^T``
     over the pairs with ``d_k < d0`` (the gradient of Khatib's potential ``eta/2 (1/d - 1/d0)^2``
-    in joint space), then scaled down uniformly to the rate limit.
+    in joint space), then scaled down uniformly to the rate limit. ``e`` is the error to the
+    pre-grasp aim point (``ResolvedRateConfig.approach``).
     """
 
     def __init__(self, scenario: CaptureScenario, config: ResolvedRateConfig | None = None,
                  geometry: CaptureGeometry | None = None) -> None:
         self.config = config or ResolvedRateConfig(rate_limit=scenario.joint_rate_limit)
         self.geometry = geometry or CaptureGeometry(scenario)
+        # the body's outward normal at the grasp point, target frame
+        body, grasp = scenario.body, scenario.grasp_in_target
+        local = grasp - np.asarray(body.center)
+        half = np.asarray(body.size) / 2.0
+        outward = local - np.clip(local, -half, half)
+        self._normal_t = outward / np.linalg.norm(outward)
+
+    def aim(self, nav: NavState, ee: Vector) -> Vector:
+        """The point the ee is driven to now (world): the grasp point, or out along the
+        normal while the ee is off the normal line."""
+        cfg = self.config
+        grasp = nav.goal.translation
+        normal = nav.goal.rotation @ self._normal_t
+        offset = ee - grasp
+        lateral = float(np.linalg.norm(offset - (offset @ normal) * normal))
+        return grasp + min(cfg.approach, cfg.approach_slope * lateral) * normal
 
     def __call__(self, nav: NavState) -> Vector:
         cfg = self.config
         state = self.geometry.at(nav)
-        error = nav.goal.translation - state.ee
+        error = self.aim(nav, state.ee) - state.ee
         pull = cfg.gain * error
         speed = float(np.linalg.norm(pull))
         if speed > cfg.max_ee_speed:

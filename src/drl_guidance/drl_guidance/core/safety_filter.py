@@ -6,8 +6,15 @@ command ``u_ref`` that keep every barrier's decay no faster than ``gamma h_k`` (
 "Control barrier functions: theory and applications", ECC 2019, eq. (8))::
 
     min_{u, s}  1/2 |u - u_ref|^2 + rho s
-    s.t.        g_k u + s >= -gamma h_k - drift_k      for every pair with d_k < activation
+    s.t.        g_k (u_prev + u) / 2 + s >= -gamma h_k - drift_k   (pairs with d_k < activation)
                 -u_max <= u <= u_max,  s >= 0
+
+The rates enter as the episode loop applies them (:mod:`episode_loop.core.rates`): a command
+is *reached* at the end of its period by a ramp from the previous one, so the joints move over
+the period by ``T (u_prev + u) / 2``, and that mean rate is what must keep the barrier (a
+constraint on ``u`` alone let the old rate carry the arm into contact during the ramp).
+``u_prev`` is the filter's own previous output; with ``gamma T < 1`` the discrete barrier
+``h_{k+1} >= (1 - gamma T) h_k`` holds to first order.
 
 The slack ``s`` (an exact penalty: linear, so it stays 0 whenever the barrier can be kept)
 keeps the problem feasible when the joint-rate bounds cannot outrun the moving
@@ -47,8 +54,8 @@ class SafetyFilterConfig:
     :param rate_limit: rad/s, every joint's bound.
     """
 
-    margin: float = 0.02
-    gamma: float = 4.0
+    margin: float = 0.03
+    gamma: float = 1.5
     activation: float = 0.4
     slack_weight: float = 1e3
     rate_limit: float = 0.5
@@ -108,6 +115,7 @@ class SafetyFilter:
         self._l_box = np.concatenate((-limit * np.ones(n_arm), [0.0]))
         self._u_box = np.concatenate((limit * np.ones(n_arm), [1e3]))
         self._upper = np.full(n_pairs, 1e20)
+        self._previous = np.zeros(n_arm)                    # the arm starts at rest
         self._initialised = False
 
     def __call__(self, nav: NavState, command: Vector) -> Vector:
@@ -115,8 +123,9 @@ class SafetyFilter:
         cfg = self.config
         state = self.geometry.at(nav)
         distance = state.distances.distance
-        constraint = np.hstack((state.gradient, np.ones((distance.size, 1))))
-        lower = -cfg.gamma * (distance - cfg.margin) - state.drift
+        constraint = np.hstack((0.5 * state.gradient, np.ones((distance.size, 1))))
+        lower = (-cfg.gamma * (distance - cfg.margin) - state.drift
+                 - 0.5 * state.gradient @ self._previous)
         lower[distance >= cfg.activation] = -1e20
         reference = np.clip(command, -cfg.rate_limit, cfg.rate_limit)
         linear = np.concatenate((-reference, [cfg.slack_weight]))
@@ -129,6 +138,7 @@ class SafetyFilter:
         self._qp.solve()
         solution = self._qp.results.x
         rates = np.clip(solution[:-1], -cfg.rate_limit, cfg.rate_limit)
+        self._previous = rates
         self.stats.record(float(np.abs(rates - np.asarray(command)).max()), float(solution[-1]))
         return rates
 

@@ -75,7 +75,8 @@ def test_the_filtered_command_keeps_every_barrier():
     assert distance.min() < config.activation
     active = distance < config.activation
     lower = -config.gamma * (distance - config.margin) - state.drift
-    assert np.all((state.gradient @ rates)[active] >= lower[active] - 1e-7)
+    mean = 0.5 * (rates + np.zeros(3))        # the ramp from the filter's first (rest) state
+    assert np.all((state.gradient @ mean)[active] >= lower[active] - 1e-7)
     assert np.all(np.abs(rates) <= config.rate_limit + 1e-9)
     assert safety.stats.changed == 1 and safety.stats.infeasible == 0
 

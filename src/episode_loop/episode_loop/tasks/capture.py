@@ -292,22 +292,28 @@ def arm_ik(point: NDArray[np.float64]) -> list[NDArray[np.float64]]:
 
 def reachable(scenario: CaptureScenario, step: float = 0.1) -> bool:
     """Can the arm, at its rate limit, bring the ee within the capture radius of the moving
-    grasp point before the time limit, with the base fixed and obstacles ignored?
+    grasp point before the time limit, in a configuration clear of every obstacle? A necessary
+    condition (base fixed, the path there not checked).
 
-    The grasp point's path is integrated with a constant angular velocity (the torque-free
+    The target's path is integrated with a constant angular velocity (the torque-free
     motion's first order over 20 s at <= 1.5 deg/s). At each time ``t`` on a ``step`` grid the
-    nearest point of the arm's workspace ball to the grasp point is solved for (:func:`arm_ik`)
-    and judged reachable when the grasp point is within the capture radius of it and the
-    slowest joint's travel from ``Q0`` (wrapped) takes at most ``t``.
+    nearest point of the arm's workspace ball to the grasp point is solved for (:func:`arm_ik`,
+    all four branches); ``t`` counts when the grasp point is within the capture radius of it,
+    some branch is clear of the base, the target and itself there (a 3-DOF arm has no other
+    posture for that ee position: a branch whose forearm cuts the body cannot capture), and
+    the slowest joint's travel from ``Q0`` (wrapped) takes at most ``t``.
     """
     sc = scenario
     rotation0, com0 = sc.target_rotation, np.asarray(sc.target_com)
     omega_world = rotation0 @ np.deg2rad(sc.target_omega_deg)
     shoulder = np.array([0.0, 0.0, D1])
     reach = A2 + A3 - 1e-9
+    scene = _start_scene(sc.base_mode, sc.boxes)
+    q = initial_configuration(sc)
     for t in np.arange(0.0, sc.duration + 1e-9, step):
         rotation = Rotation.from_rotvec(omega_world * t).as_matrix() @ rotation0
-        grasp = com0 + np.asarray(sc.target_velocity) * t + rotation @ sc.grasp_in_target
+        com = com0 + np.asarray(sc.target_velocity) * t
+        grasp = com + rotation @ sc.grasp_in_target
         offset = grasp - shoulder
         distance = float(np.linalg.norm(offset))
         if distance - reach > sc.capture_radius:
@@ -315,7 +321,10 @@ def reachable(scenario: CaptureScenario, step: float = 0.1) -> bool:
         aim = shoulder + offset * min(1.0, reach / distance)
         for joints in arm_ik(aim):
             travel = np.abs((joints - np.asarray(Q0) + np.pi) % (2 * np.pi) - np.pi)
-            if travel.max() / sc.joint_rate_limit <= t + 1e-9:
+            if travel.max() / sc.joint_rate_limit > t + 1e-9:
+                continue
+            q[7:] = joints
+            if not scene.update(q, pin.SE3(rotation, com)).collision:
                 return True
     return False
 
