@@ -7,6 +7,7 @@ command ``u_ref`` that keep every barrier's decay no faster than ``gamma h_k`` (
 
     min_{u, s}  1/2 |u - u_ref|^2 + rho s
     s.t.        g_k (u_prev + u) / 2 + s >= -gamma h_k - drift_k   (pairs with d_k < activation)
+                g_k u + s                >= -gamma h_k - drift_k
                 -u_max <= u <= u_max,  s >= 0
 
 The rates enter as the episode loop applies them (:mod:`episode_loop.core.rates`): a command
@@ -14,7 +15,9 @@ is *reached* at the end of its period by a ramp from the previous one, so the jo
 the period by ``T (u_prev + u) / 2``, and that mean rate is what must keep the barrier (a
 constraint on ``u`` alone let the old rate carry the arm into contact during the ramp).
 ``u_prev`` is the filter's own previous output; with ``gamma T < 1`` the discrete barrier
-``h_{k+1} >= (1 - gamma T) h_k`` holds to first order.
+``h_{k+1} >= (1 - gamma T) h_k`` holds to first order. The second row keeps the rate the ramp
+ends at safe to hold: with the first alone the filter chattered (a retreat at the limit let the
+next command dive in, since only the mean counted) until the bounds could not pull out.
 
 The slack ``s`` (an exact penalty: linear, so it stays 0 whenever the barrier can be kept)
 keeps the problem feasible when the joint-rate bounds cannot outrun the moving
@@ -104,7 +107,7 @@ class SafetyFilter:
         n_pairs = len(self.geometry.scene.pairs)
         n_arm = self.geometry.model.nv - 6
         self._n = n_arm + 1                                  # rates, slack
-        self._qp = proxsuite.proxqp.dense.QP(self._n, 0, n_pairs, True)
+        self._qp = proxsuite.proxqp.dense.QP(self._n, 0, 2 * n_pairs, True)
         self._qp.settings.eps_abs = 1e-9
         self._qp.settings.initial_guess = (
             proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT)
@@ -114,7 +117,7 @@ class SafetyFilter:
         limit = self.config.rate_limit
         self._l_box = np.concatenate((-limit * np.ones(n_arm), [0.0]))
         self._u_box = np.concatenate((limit * np.ones(n_arm), [1e3]))
-        self._upper = np.full(n_pairs, 1e20)
+        self._upper = np.full(2 * n_pairs, 1e20)
         self._previous = np.zeros(n_arm)                    # the arm starts at rest
         self._initialised = False
 
@@ -123,10 +126,12 @@ class SafetyFilter:
         cfg = self.config
         state = self.geometry.at(nav)
         distance = state.distances.distance
-        constraint = np.hstack((0.5 * state.gradient, np.ones((distance.size, 1))))
-        lower = (-cfg.gamma * (distance - cfg.margin) - state.drift
-                 - 0.5 * state.gradient @ self._previous)
-        lower[distance >= cfg.activation] = -1e20
+        ones = np.ones((distance.size, 1))
+        constraint = np.vstack((np.hstack((0.5 * state.gradient, ones)),
+                                np.hstack((state.gradient, ones))))
+        barrier = -cfg.gamma * (distance - cfg.margin) - state.drift
+        barrier[distance >= cfg.activation] = -1e20
+        lower = np.concatenate((barrier - 0.5 * state.gradient @ self._previous, barrier))
         reference = np.clip(command, -cfg.rate_limit, cfg.rate_limit)
         linear = np.concatenate((-reference, [cfg.slack_weight]))
         if not self._initialised:

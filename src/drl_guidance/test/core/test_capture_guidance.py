@@ -77,6 +77,7 @@ def test_the_filtered_command_keeps_every_barrier():
     lower = -config.gamma * (distance - config.margin) - state.drift
     mean = 0.5 * (rates + np.zeros(3))        # the ramp from the filter's first (rest) state
     assert np.all((state.gradient @ mean)[active] >= lower[active] - 1e-7)
+    assert np.all((state.gradient @ rates)[active] >= lower[active] - 1e-7)   # safe to hold
     assert np.all(np.abs(rates) <= config.rate_limit + 1e-9)
     assert safety.stats.changed == 1 and safety.stats.infeasible == 0
 
