@@ -90,6 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     summaries = [summarise(f) for f in sorted(args.folder.glob('capture_*__*'))
                  if (f / 'results.csv').is_file()]
+    summaries = [s for s in summaries if s['runs']]      # a campaign still at its first batch
     print(HEADER)
     for s in summaries:
         print(row(s))
