@@ -68,7 +68,7 @@ def figure(summaries: list[dict], path: Path) -> None:
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
-    cols = 4
+    cols = min(4, len(summaries))
     rows = -(-len(summaries) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 2.6 * rows), squeeze=False)
     for ax, s in zip(axes.flat, summaries, strict=False):
@@ -94,8 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     print(HEADER)
     for s in summaries:
         print(row(s))
-    if args.figure and summaries:
-        figure(summaries, args.figure)
+    campaigns = [s for s in summaries if s['runs'] > 1]    # a histogram of one run says nothing
+    if args.figure and campaigns:
+        figure(campaigns, args.figure)
         print(f'\nfigure: {args.figure}')
     return 0
 

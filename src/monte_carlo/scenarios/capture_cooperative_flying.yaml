@@ -4,7 +4,7 @@
 # capture = ee within 5 cm of the grasp point with no contact before it.
 system: capture
 description: paper 003, cooperative, free-flying base
-guidance: resolved_rate+filter
+guidance: direct+filter
 seed: 0
 runs: 1
 fixed:

@@ -6,7 +6,7 @@
 # capture = ee within 5 cm of the grasp point with no contact before it.
 system: capture
 description: paper 003, cooperative, free-flying base, randomised
-guidance: resolved_rate+filter
+guidance: direct+filter
 seed: 3003
 runs: 1000
 fixed:

@@ -62,4 +62,4 @@ def test_rows_and_the_table(tmp_path, capsys):
     assert table_main([str(tmp_path), '--figure', str(tmp_path / 'h.png')]) == 0
     out = capsys.readouterr().out
     assert '| cooperative_flying | direct+filter | 1 | 1 | 1/1 = 100.0 %' in out
-    assert (tmp_path / 'h.png').stat().st_size > 0
+    assert not (tmp_path / 'h.png').exists()            # one run: no histogram
