@@ -79,7 +79,6 @@ class CaptureScenario(EpisodeTiming):
     joint_rate_limit: float = 0.5
     capture_radius: float = 0.05
     duration: float = 20.0
-    controller_rate_hz: float = 100.0
     monitor_rate_hz: float = 100.0
     guidance_period: float = 0.1
     min_singular_value: float = 0.0
