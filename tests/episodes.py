@@ -9,12 +9,20 @@ from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import EpisodeResult, run_episode
 from episode_loop.graph import GraphResult
 from episode_loop.tasks.motion_sync import Q_M0_DEG, MotionSyncScenario, episode_setup
+from episode_loop.tasks.post_grasp import PostGraspScenario
+from target_sim.core.geometry import TargetGeometry
 
 #: Close to the goal and a short hold, so that a short episode has a success to agree on.
 NEAR_GOAL = MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.02, -0.01, 0.01),
                                joint_offsets_deg=(1.0, -1.5, 1.0, 2.0, -1.0, 1.5, -2.0),
                                grasp_point=(0.1, -0.05), duration=15.0,
                                thresholds=Thresholds(hold_time=4.0))
+
+
+#: Paper 001's post-grasp episode near its goal, so that a 12 s episode has a success too.
+POST_GRASP_NEAR_GOAL = PostGraspScenario(
+    joint_offsets_deg=(0.5, -0.5, 0.5, 0.5, -0.5, 0.5, -0.5), goal_offset=(0.01, 0.0, -0.01),
+    duration=12.0, target=TargetGeometry(mass=40.0), thresholds=Thresholds(hold_time=3.0))
 
 
 def near_goal(**changes: object) -> MotionSyncScenario:

@@ -10,23 +10,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from drl_guidance.core.selection import build_guidance
-from episode_loop.core.pose_errors import Thresholds
 from episode_loop.core.run import run_episode
 from episode_loop.graph import EpisodeGraph
-from episode_loop.tasks.post_grasp import TASK, PostGraspScenario
-from episodes import assert_same_episode
-from target_sim.core.geometry import TargetGeometry
-
-#: Near the goal with a short hold, so that a 12 s episode has a success to agree on.
-NEAR_GOAL = PostGraspScenario(joint_offsets_deg=(0.5, -0.5, 0.5, 0.5, -0.5, 0.5, -0.5),
-                              goal_offset=(0.01, 0.0, -0.01), duration=12.0,
-                              target=TargetGeometry(mass=40.0),
-                              thresholds=Thresholds(hold_time=3.0))
+from episode_loop.tasks.post_grasp import TASK
+from episodes import POST_GRASP_NEAR_GOAL, assert_same_episode
 
 
 @pytest.mark.parametrize('scenario', [
-    NEAR_GOAL,
-    replace(NEAR_GOAL, payload_kind='spherical', residual_spin_deg=(0.5, -0.5, 0.5)),
+    POST_GRASP_NEAR_GOAL,
+    replace(POST_GRASP_NEAR_GOAL, payload_kind='spherical', residual_spin_deg=(0.5, -0.5, 0.5)),
 ], ids=['rigid', 'spherical'])
 def test_the_post_grasp_graph_equals_the_in_process_episode(scenario, tmp_path):
     setup = TASK.setup(scenario)

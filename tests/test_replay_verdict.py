@@ -1,24 +1,33 @@
-"""A recorded episode replayed through a fresh episode_monitor reproduces its verdict exactly."""
+"""A recorded episode replayed through a fresh episode_monitor reproduces its verdict exactly:
+motion synchronisation (paper 000) and post-grasp reconfiguration on the ball joint (paper 001,
+whose verdict judges the target's attitude and carries the ee error and the joint angle)."""
 
 import json
 import os
 import subprocess
 import time
+from dataclasses import replace
 
 import numpy as np
+import pytest
 from episode_bags import info, read_messages
 from episode_loop.graph import EpisodeGraph, executable
+from episode_loop.tasks import post_grasp
 from episode_loop.tasks.motion_sync import episode_setup
-from episodes import near_goal
+from episodes import POST_GRASP_NEAR_GOAL, near_goal
 from rclpy.serialization import deserialize_message
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import ns_from_stamp
 
 
-def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_path):
-    scenario = near_goal(duration=12.0)
+@pytest.mark.parametrize('setup', [
+    episode_setup(near_goal(duration=12.0)),
+    post_grasp.TASK.setup(replace(POST_GRASP_NEAR_GOAL, payload_kind='spherical',
+                                  residual_spin_deg=(0.5, -0.5, 0.5))),
+], ids=['motion_sync', 'post_grasp_spherical'])
+def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(setup, tmp_path):
     bag = tmp_path / 'bag'
-    recorded = EpisodeGraph(episode_setup(scenario), tmp_path / 'run', record=bag).run(240.0)
+    recorded = EpisodeGraph(setup, tmp_path / 'run', record=bag).run(240.0)
     assert recorded.result is not None, recorded.cause
     summary = info(bag)
     assert summary.complete
@@ -58,7 +67,10 @@ def test_replaying_the_bag_through_the_monitor_gives_the_recorded_verdict(tmp_pa
     original = recorded.result
     assert again['success'] == original['success']
     assert again['cause'] == original['cause']
-    for key in ('t', 'along', 'across', 'attitude'):
-        np.testing.assert_array_equal(again[key], original[key])
+    assert set(again) == set(original)
+    series = [key for key, value in original.items() if isinstance(value, list)]
+    assert {'t', 'along', 'across', 'attitude'} <= set(series)     # + the task's extra columns
+    for key in series:
+        np.testing.assert_array_equal(again[key], original[key], err_msg=key)
     np.testing.assert_equal(again['first_entry'], original['first_entry'])   # NaN: never in
     assert again['min_singular_value'] == original['min_singular_value']

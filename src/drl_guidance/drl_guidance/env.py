@@ -12,7 +12,8 @@ motion-synchronisation task: one ``step`` is one
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
 - action: (n,) float32 in [-1, 1], one per arm joint of the scenario's servicer: the desired
-  joint rates over ``max_joint_rate`` (rad/s).
+  joint rates over ``max_joint_rate`` (rad/s); with the episode's ``setpoint_leak`` (paper 001)
+  they pass through its set-point anti-windup (:mod:`.core.setpoint_leak`) as a served policy's do.
 - observation: (33,) float32, :func:`~drl_guidance.core.observation.build_observation`.
 - reward: :func:`~drl_guidance.core.reward.apf_reward` of the potential at the step's last
   error sample (10 Hz) against the previous step's; the terms are in ``info['reward_terms']``.
@@ -46,6 +47,7 @@ from space_manipulator_dynamics.core.model import ServicerModel
 from .core.failure import FailureDraw
 from .core.observation import MAX_JOINT_RATE, build_observation, observation_size
 from .core.reward import apf_potential, apf_reward
+from .core.setpoint_leak import SetpointLeak
 
 ENV_ID = 'MotionSync-v0'
 #: Paper 001's post-grasp reconfiguration on the same adapter (:class:`PostGraspEnv`).
@@ -87,6 +89,7 @@ class MotionSyncEnv(gym.Env):
         self.scenario: MotionSyncScenario | None = None
         self.servicer: ServicerModel | None = None
         self._potential = 0.0
+        self._leak: SetpointLeak | None = None
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[NDArray[np.float32], dict]:
@@ -110,6 +113,7 @@ class MotionSyncEnv(gym.Env):
             self.servicer = ServicerModel(model)
         errors = self.sim.errors()
         self._potential = apf_potential(errors)
+        self._leak = SetpointLeak.of(self.sim.setup.guidance)
         return self._observation(), self._info(errors,
                                                self.sim.setup.monitor.thresholds.inside(errors))
 
@@ -118,7 +122,10 @@ class MotionSyncEnv(gym.Env):
         if self.sim is None:
             raise RuntimeError('step() before reset()')
         action = np.asarray(action, dtype=float).reshape(-1).clip(-1.0, 1.0)
-        _, errors = self.sim.step(action * self.max_joint_rate)[-1]   # the last 10 Hz sample
+        rates = action * self.max_joint_rate
+        if self._leak is not None:        # as the guidance serves the policy (PolicyGuidance)
+            rates = self._leak.apply(rates, self.sim.nav_state().joints, self.max_joint_rate)
+        _, errors = self.sim.step(rates)[-1]   # the last 10 Hz sample
         potential = apf_potential(errors)
         inside = self.sim.setup.monitor.thresholds.inside(errors)
         terms = apf_reward(self._potential, potential, inside)

@@ -564,7 +564,7 @@ class EpisodeGraph:
         if recorder is not None and recorder.poll() is None:
             if not drain_first:
                 _stop([p for name, p in self._processes.items() if name != 'recorder'], grace)
-            _wait_idle(recorder.pid, timeout=60.0)
+            wait_idle(recorder.pid, timeout=60.0)
         _stop(list(self._processes.values()), grace)
 
     @property
@@ -577,22 +577,34 @@ class EpisodeGraph:
                 for name in self._processes if (self.run_dir / f'{name}.log').is_file()}
 
 
-def _wait_idle(pid: int, timeout: float, window: float = 0.5, share: float = 0.05) -> None:
-    """Until process ``pid`` uses less than ``share`` of a core over ``window`` seconds."""
-    ticks_per_second = os.sysconf('SC_CLK_TCK')
+def wait_idle(pid: int, timeout: float, window: float = 0.5, share: float = 0.05) -> None:
+    """Until process ``pid`` is busy less than ``share`` of ``window`` seconds.
 
-    def cpu_seconds() -> float:
+    Busy is running *or waiting for a core*: on a loaded machine a recorder with messages still
+    queued may get no CPU for a while, and counting only its CPU time mistook that for idle (a
+    bag lost target_sim's last 0.4 s that way). The kernel's ``schedstat`` of every thread gives
+    both, ns on a core and ns runnable on a run queue.
+    """
+
+    def busy_seconds() -> float:
         try:
-            fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
-        except OSError:
+            tasks = list(Path(f'/proc/{pid}/task').iterdir())
+        except OSError:               # the process is gone
             return -1.0
-        return (int(fields[11]) + int(fields[12])) / ticks_per_second
+        total = 0
+        for task in tasks:
+            try:
+                on_cpu, waiting = (task / 'schedstat').read_text().split()[:2]
+            except OSError:           # a thread that ended since
+                continue
+            total += int(on_cpu) + int(waiting)
+        return total / 1e9
 
     deadline = time.monotonic() + timeout
-    before = cpu_seconds()
+    before = busy_seconds()
     while time.monotonic() < deadline and before >= 0:
         time.sleep(window)
-        after = cpu_seconds()
+        after = busy_seconds()
         if after < 0 or after - before < share * window:
             return
         before = after

@@ -14,13 +14,9 @@ pull toward the nominal joint angles (the arm is redundant: 7 joints for 6 const
 so the arm moves the ee relative to a base that stays put. The result is scaled down as a whole,
 direction kept, to the joint-rate limit.
 
-Set-point anti-windup (``setpoint_leak`` > 0, paper 001's unknown target): the controller
-integrates the rates into its set-point, so when the joints lag it (a computed-torque controller
-whose model lacks a heavy held target has a fraction of the gain it believes), the set-point runs
-ahead, its position error builds torque that overshoots, and the pose loop oscillates. The law
-then keeps the set-point it commanded (the controller's integration, replayed from ``arm_q0``)
-and subtracts ``k_leak (q_sp - q)``, so the set-point stays near the measured joints. It needs
-no model of the target. ``setpoint_leak = 0`` is the plain law above.
+Set-point anti-windup (``setpoint_leak`` > 0, paper 001's unknown target): the rates pass
+through :class:`~.setpoint_leak.SetpointLeak` before the scaling (the same correction a learned
+policy is served with). ``setpoint_leak = 0`` is the plain law above.
 
 Failure-aware (``failure_aware``, paper 002's classical counterpart): the columns of the joints
 the plant's health reports locked (``NavState.failed_joints``) are removed from ``J_m`` and
@@ -45,6 +41,8 @@ from spacegnc_util.core.validation import (
     require_non_negative,
     require_positive,
 )
+
+from .setpoint_leak import SetpointLeak, scale_to_limit
 
 Vector = NDArray[np.float64]
 
@@ -118,18 +116,11 @@ class DlsGuidance:
                          else finite_vector('dls.nominal_joints', nominal_joints, n))
         self._damping = self.config.damping ** 2 * np.eye(6)
         self._identity = np.eye(n)
-        self._period = float(period)
+        self._leak = None
         if self.config.setpoint_leak > 0.0:
             require(arm_q0 is not None, 'dls.arm_q0', 'setpoint_leak needs the initial set-point')
-            self._setpoint = finite_vector('dls.arm_q0', arm_q0, n).copy()
-            self._last_rates = np.zeros(n)
-
-    def sync(self, position: ArrayLike, rate: ArrayLike) -> None:
-        """Take the controller's set-point ``(position, rate)`` as it is now: when another law
-        flies the episode (DAgger labels), the anti-windup must act on the real one."""
-        if self.config.setpoint_leak > 0.0:
-            self._setpoint = np.array(position, dtype=float)
-            self._last_rates = np.array(rate, dtype=float)
+            self._leak = SetpointLeak(self.config.setpoint_leak,
+                                      finite_vector('dls.arm_q0', arm_q0, n), period)
 
     @property
     def uses_health(self) -> bool:
@@ -159,18 +150,13 @@ class DlsGuidance:
         if cfg.nullspace_gain > 0.0:
             null = self._identity - pinv.dot(jac)
             rates += null.dot(cfg.nullspace_gain * (self._nominal - nav.joints))
-        if cfg.setpoint_leak > 0.0:
-            rates -= cfg.setpoint_leak * (self._setpoint - nav.joints)
+        if self._leak is not None:
+            rates = self._leak.correct(rates, nav.joints)
         if locked:
             rates[locked] = 0.0       # the null-space pull's and the leak's share on them
-        peak = float(np.max(np.abs(rates)))
-        if peak > cfg.max_joint_rate:
-            rates *= cfg.max_joint_rate / peak
-        if cfg.setpoint_leak > 0.0:
-            # The controller's set-point after this period (RateIntegrator: a linear ramp from
-            # the last rate to this one, so the position gains the mean of the two).
-            self._setpoint = self._setpoint + 0.5 * self._period * (self._last_rates + rates)
-            self._last_rates = rates.copy()
+        rates = scale_to_limit(rates, cfg.max_joint_rate)
+        if self._leak is not None:
+            self._leak.advance(rates)
         return rates
 
     def _locked_columns(self, nav: NavState) -> list[int]:

@@ -24,6 +24,7 @@ from space_manipulator_dynamics.core.config import ServicerConfig
 from space_manipulator_dynamics.core.model import ServicerModel
 
 from .observation import build_observation, observation_layout, observation_size
+from .setpoint_leak import SetpointLeak
 
 #: The PPO policy shipped with the package (``guidance: ppo``).
 SHIPPED_POLICY = Path(__file__).resolve().parents[1] / 'policies' / 'motion_sync_ppo.pt'
@@ -156,10 +157,14 @@ class PolicyGuidance:
     """Callable ``NavState -> desired joint rates (n,)``, rad/s, acting with the mean action.
 
     Keeps the rates it commanded last (the observation's last block), so build one per episode.
+
+    :param leak: the episode's set-point anti-windup around the policy's rates (None: off).
     """
 
-    def __init__(self, policy: LoadedPolicy, model: ServicerConfig) -> None:
+    def __init__(self, policy: LoadedPolicy, model: ServicerConfig,
+                 leak: SetpointLeak | None = None) -> None:
         self.policy = policy
+        self.leak = leak
         self.servicer = check_fit(policy, model)
         n = self.servicer.layout.n_arm
         self.last_rates = np.zeros(n)
@@ -177,5 +182,8 @@ class PolicyGuidance:
         observation = build_observation(nav, self.servicer, self.last_rates,
                                         max_joint_rate=rate,
                                         failure_context=self.policy.failure_context)
-        self.last_rates = self.policy.act(observation) * rate
-        return self.last_rates.copy()
+        rates = self.policy.act(observation) * rate
+        if self.leak is not None:
+            rates = self.leak.apply(rates, nav.joints, rate)
+        self.last_rates = rates
+        return rates.copy()

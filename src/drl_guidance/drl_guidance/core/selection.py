@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from .classical import DlsConfig, DlsGuidance
 from .policy_check import SHIPPED_POLICY, LoadedPolicy
+from .setpoint_leak import SetpointLeak
 
 Guidance = Callable[[NavState], NDArray[np.float64]]
 
@@ -34,7 +35,8 @@ def build_guidance(setup: GuidanceSetup) -> Guidance:
     """A fresh guidance law (the learned ones keep state: build one per episode)."""
     if setup.kind == 'policy':
         from .policy_check import PolicyGuidance
-        return PolicyGuidance(load_any_policy(setup.policy_file), setup.model)
+        return PolicyGuidance(load_any_policy(setup.policy_file), setup.model,
+                              SetpointLeak.of(setup))
     return DlsGuidance(DlsConfig(model=setup.model, setpoint_leak=setup.setpoint_leak,
                                  failure_aware=setup.kind == 'dls_aware'),
                        np.array(setup.nominal_joints) if setup.nominal_joints else None,

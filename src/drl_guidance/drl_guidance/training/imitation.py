@@ -10,7 +10,7 @@ cloning: the states are those the learner itself visits, so its own errors are i
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import gymnasium as gym
 import numpy as np
@@ -27,7 +27,11 @@ Array = NDArray[np.float32]
 
 class ExpertLabels(gym.Wrapper):
     """Adds ``info['expert_action']``: the baseline's command, in action units, for the state
-    just observed (the classical guidance of the episode's own setup), while ``enabled``."""
+    just observed (the classical guidance of the episode's own setup), while ``enabled``.
+
+    The label is the law's own rates, without the set-point anti-windup: the environment puts
+    that around whatever acts (the policy learns what it can observe, :mod:`..core.setpoint_leak`).
+    """
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
@@ -35,7 +39,8 @@ class ExpertLabels(gym.Wrapper):
 
     def reset(self, **kwargs):
         observation, info = self.env.reset(**kwargs)
-        self._expert = build_guidance(self.env.unwrapped.sim.setup.guidance)
+        self._expert = build_guidance(replace(self.env.unwrapped.sim.setup.guidance,
+                                              setpoint_leak=0.0))
         if self.enabled:
             info['expert_action'] = self._label()
         return observation, info
@@ -48,8 +53,6 @@ class ExpertLabels(gym.Wrapper):
 
     def _label(self) -> Array:
         env = self.env.unwrapped
-        if hasattr(self._expert, 'sync'):     # the set-point the acting law left
-            self._expert.sync(*env.sim.setpoint())
         rates = self._expert(env.sim.nav_state())
         return (np.asarray(rates) / env.max_joint_rate).astype(np.float32)
 

@@ -18,10 +18,11 @@ from drl_guidance.core.policy import (
     save_policy,
 )
 from drl_guidance.core.selection import build_guidance, select_guidance
-from drl_guidance.env import MotionSyncEnv
+from drl_guidance.env import MotionSyncEnv, PostGraspEnv
 from episode_loop.core.episode_setup import GuidanceSetup
 from episode_loop.core.loop import EpisodeSim
-from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup
+from episode_loop.tasks import post_grasp
+from episode_loop.tasks.motion_sync import MotionSyncScenario
 
 META = {'observation_size': OBSERVATION_SIZE, 'action_size': 7, 'hidden': [16, 16],
         'activation': 'tanh', 'max_joint_rate': MAX_JOINT_RATE}
@@ -163,14 +164,28 @@ def test_select_guidance_names_classical_a_file_and_fails_early(policy_file, tmp
         GuidanceSetup(kind='policy')
 
 
-def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file):
+def _motion_sync_scenario() -> MotionSyncScenario:
+    return replace(MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.1, -0.05, 0.02),
+                                      joint_offsets_deg=(5, -4, 3, 2, -6, 1, 4)), duration=3.0)
+
+
+def _post_grasp_scenario() -> post_grasp.PostGraspScenario:
+    """A heavy target, so that the set-point anti-windup around the policy has work to do."""
+    return replace(post_grasp.TASK.sample(np.random.default_rng(5),
+                                          post_grasp.Randomisation(mass=(150.0, 200.0)),
+                                          post_grasp.PostGraspScenario()), duration=3.0)
+
+
+@pytest.mark.parametrize('env_type, make_scenario', [(MotionSyncEnv, _motion_sync_scenario),
+                                                     (PostGraspEnv, _post_grasp_scenario)])
+def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file, env_type,
+                                                                   make_scenario):
     """The deployed callable and the training env see the same observations and command the
-    same rates, so an in-process episode with the policy is the env's episode."""
-    scenario = replace(MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.1, -0.05, 0.02),
-                                          joint_offsets_deg=(5, -4, 3, 2, -6, 1, 4)),
-                       duration=3.0)
+    same rates (post-grasp: through the same set-point anti-windup), so an in-process episode
+    with the policy is the env's episode."""
+    scenario = make_scenario()
     policy = load_policy(policy_file)
-    env = MotionSyncEnv()
+    env = env_type()
     obs, _ = env.reset(options={'scenario': scenario})
     env_errors = []
     done = False
@@ -178,7 +193,8 @@ def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file):
         obs, _, terminated, truncated, info = env.step(policy.act(obs).astype(np.float32))
         env_errors.append(info['errors'])
         done = terminated or truncated
-    sim = EpisodeSim(episode_setup(scenario))
+    sim = EpisodeSim(env.task.setup(scenario))
+    assert (sim.setup.guidance.setpoint_leak > 0.0) == (env_type is PostGraspEnv)
     guidance = build_guidance(select_guidance(sim.setup.guidance, str(policy_file)))
     errors = []
     while not sim.done:

@@ -4,6 +4,7 @@ from dataclasses import replace
 
 import numpy as np
 from drl_guidance.core.selection import build_guidance
+from drl_guidance.core.setpoint_leak import SetpointLeak
 from episode_loop.core.loop import EpisodeSim
 from episode_loop.core.run import run_episode
 from episode_loop.tasks.post_grasp import TASK, PostGraspScenario, Randomisation
@@ -28,23 +29,22 @@ def test_with_a_heavy_target_the_set_point_anti_windup_is_what_keeps_the_loop_st
                            PostGraspScenario())
     assert scenario.target.mass > 150.0
     results = {}
-    for leak in (0.0, scenario.dls_setpoint_leak):
-        setup = TASK.setup(replace(scenario, dls_setpoint_leak=leak))
+    for leak in (0.0, scenario.setpoint_leak):
+        setup = TASK.setup(replace(scenario, setpoint_leak=leak))
         results[leak] = run_episode(setup, build_guidance(setup.guidance)).verdict
     assert not results[0.0].success
-    assert results[scenario.dls_setpoint_leak].success, results
+    assert results[scenario.setpoint_leak].success, results
 
 
-def test_synced_to_the_controllers_set_point_the_baseline_labels_what_it_would_command():
-    """DAgger labels: whoever flew the episode so far, the expert's anti-windup acts on the
-    set-point the controller really has."""
+def test_the_anti_windup_replays_the_set_point_the_controller_really_has():
+    """The leak acts on ``q_sp - q`` of the controller's own integration, replayed from arm_q0."""
     setup = TASK.setup(TASK.sample(np.random.default_rng(2), Randomisation(),
                                    PostGraspScenario()))
-    flying, labeller = build_guidance(setup.guidance), build_guidance(setup.guidance)
     sim = EpisodeSim(setup)
-    for k in range(20):
-        rates = flying(sim.nav_state())
-        if k % 2:                             # the labeller sees only every other step
-            labeller.sync(*sim.setpoint())
-            np.testing.assert_allclose(labeller(sim.nav_state()), rates, rtol=0, atol=1e-12)
-        sim.step(rates)
+    leak = SetpointLeak.of(setup.guidance)
+    law = build_guidance(replace(setup.guidance, setpoint_leak=0.0))
+    for _ in range(20):
+        nav = sim.nav_state()
+        np.testing.assert_array_equal(leak.correct(np.zeros(7), nav.joints),
+                                      -leak.gain * (sim.setpoint()[0] - nav.joints))
+        sim.step(leak.apply(law(nav), nav.joints, 0.06))

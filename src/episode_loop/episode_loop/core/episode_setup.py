@@ -38,8 +38,8 @@ class GuidanceSetup:
     :param model: the kinematic model guidance uses (the controller's, not the plant's).
     :param nominal_joints: (n,) null-space target, rad.
     :param arm_q0: (n,) the set-point the first segment starts from, rad.
-    :param setpoint_leak: 1/s, the classical law's set-point anti-windup (0: off; paper 001's
-        unknown held target: see ``drl_guidance.core.classical``).
+    :param setpoint_leak: 1/s, the set-point anti-windup around whichever law guides (0: off;
+        paper 001's unknown held target: see ``drl_guidance.core.setpoint_leak``).
     """
 
     kind: str = 'dls'

@@ -114,8 +114,9 @@ class PostGraspScenario(EpisodeTiming):
     :param goal_offset: (3,) drawn goal position minus the nominal one, world, m.
     :param goal_rotation_deg: (3,) drawn goal attitude relative to the nominal one, rotation
         vector in nominal target axes, deg.
-    :param dls_setpoint_leak: 1/s, the classical baseline's set-point anti-windup (see
-        ``drl_guidance.core.classical``; 0: the plain law, which oscillates with a heavy target).
+    :param setpoint_leak: 1/s, the guidance's set-point anti-windup, around the classical law
+        and a policy alike (``drl_guidance.core.setpoint_leak``; 0: off, and the plain law
+        oscillates with a heavy target).
     :param duration: episode length, s (paper 001: 420).
     :param controller_rate_hz: control (and integration) rate, Hz.
     :param monitor_rate_hz: rate of the error series, Hz.
@@ -139,7 +140,7 @@ class PostGraspScenario(EpisodeTiming):
     goal_position: tuple[float, float, float] | None = None
     goal_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     goal_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    dls_setpoint_leak: float = 0.5
+    setpoint_leak: float = 0.5
     servicer: ServicerConfig = field(default_factory=_servicer)
     ctc: CtcConfig = field(default_factory=_ctc)
     navigation: NavNoiseConfig = field(default_factory=NavNoiseConfig)
@@ -158,7 +159,7 @@ class PostGraspScenario(EpisodeTiming):
             check_vector('goal_position', self.goal_position, 3)
         check_vector('goal_offset', self.goal_offset, 3)
         check_vector('goal_rotation_deg', self.goal_rotation_deg, 3)
-        require_non_negative('dls_setpoint_leak', self.dls_setpoint_leak)
+        require_non_negative('setpoint_leak', self.setpoint_leak)
         require(self.servicer.payload.kind == 'none', 'servicer.payload.kind',
                 'the scenario adds the held target itself (payload_kind, target)')
         require(self.ctc.model.payload.kind == 'none', 'ctc.model.payload.kind',
@@ -307,7 +308,7 @@ def episode_setup(scenario: PostGraspScenario) -> EpisodeSetup:
                                    setpoint_period=sc.guidance_period),
         guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
                                nominal_joints=tuple(np.deg2rad(Q_M0_DEG).tolist()),
-                               arm_q0=arm_q0, setpoint_leak=sc.dls_setpoint_leak),
+                               arm_q0=arm_q0, setpoint_leak=sc.setpoint_leak),
         monitor=MonitorSetup(NAME, sc.thresholds, sc.duration, sc.monitor_dt,
                              sc.guidance_period, sc.min_singular_value, servicer),
     )
