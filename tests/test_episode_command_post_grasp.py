@@ -2,6 +2,7 @@
 bad input (exit 2 naming the field)."""
 
 import pytest
+from drl_guidance.core.policy_check import SHIPPED_POLICY
 from spacegnc.cli import main
 
 
@@ -36,6 +37,7 @@ def test_bad_input_exits_2_naming_the_field(tmp_path, capsys, text, field):
 
 
 def test_a_policy_trained_for_another_task_exits_2(tmp_path, capsys):
-    """The shipped policy is motion synchronisation's: refused, as `spacegnc mc` refuses it."""
-    assert main(['episode', 'post_grasp', '--guidance', 'ppo', '--out', str(tmp_path)]) == 2
-    assert "guidance: cannot use 'ppo': " in capsys.readouterr().err
+    """Motion synchronisation's policy: refused, as `spacegnc mc` refuses it."""
+    assert main(['episode', 'post_grasp', '--guidance', str(SHIPPED_POLICY),
+                 '--out', str(tmp_path)]) == 2
+    assert "meta.trained_by is 'spacegnc train motion_sync'" in capsys.readouterr().err

@@ -3,12 +3,15 @@ and the shipped policy closes the same episode in the graph as in process."""
 
 from dataclasses import replace
 
+import pytest
+from drl_guidance.core.policy_check import SHIPPED_POLICIES
 from drl_guidance.core.selection import build_guidance, select_guidance
-from episode_loop.core.loop import EpisodeSim
 from episode_loop.core.run import run_episode
 from episode_loop.graph import EpisodeGraph
+from episode_loop.tasks import post_grasp
 from episode_loop.tasks.motion_sync import episode_setup
-from episodes import assert_same_episode, near_goal
+from episodes import POST_GRASP_NEAR_GOAL, assert_same_episode, near_goal
+from target_sim.core.geometry import TargetGeometry
 
 
 def test_a_bad_policy_file_stops_the_guidance_node_at_start_up(tmp_path):
@@ -24,11 +27,16 @@ def test_a_bad_policy_file_stops_the_guidance_node_at_start_up(tmp_path):
     assert 'Traceback' not in log
 
 
-def test_the_shipped_policy_gives_the_in_process_episode_in_the_graph(tmp_path):
-    scenario = near_goal()
-    setup = episode_setup(scenario)
+@pytest.mark.parametrize('setup', [
+    episode_setup(near_goal()),
+    post_grasp.TASK.setup(replace(POST_GRASP_NEAR_GOAL, target=TargetGeometry(mass=150.0))),
+], ids=['motion_sync', 'post_grasp'])
+def test_the_shipped_policy_gives_the_in_process_episode_in_the_graph(setup, tmp_path):
+    """Each task's own (``ppo``); post-grasp's with the set-point anti-windup around it, in the
+    guidance node as in process (a 150 kg target, so that it has work to do)."""
     learned = replace(setup, guidance=select_guidance(setup.guidance, 'ppo'))
-    reference = run_episode(setup, build_guidance(learned.guidance))
-    assert EpisodeSim(episode_setup(scenario)).setup.guidance.kind == 'dls'   # scenario unchanged
+    assert learned.guidance.policy_file == str(SHIPPED_POLICIES[setup.monitor.task])
+    reference = run_episode(learned, build_guidance(learned.guidance))
+    assert reference.verdict.success, reference.verdict
     outcome = EpisodeGraph(learned, tmp_path).run(timeout=240.0)
-    assert_same_episode(outcome, reference, samples=150)
+    assert_same_episode(outcome, reference, samples=len(reference.t))

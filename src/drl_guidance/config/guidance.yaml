@@ -2,7 +2,8 @@
 /**:
   ros__parameters:
     episode_file: ''
-    # a policy file to act with instead of the episode file's guidance ('ppo': the shipped one)
+    # a policy file to act with instead of the episode file's guidance ('ppo': the one shipped
+    # for the episode's task)
     policy_file: ''
     # inputs stamped more than this many sim seconds after the next guidance tick, or after the
     # newest input taken, are rejected: nothing of the graph is that far ahead

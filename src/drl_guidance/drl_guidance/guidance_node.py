@@ -51,8 +51,8 @@ from .core.selection import build_guidance, select_guidance
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
     Param('policy_file', '', "act with this policy file instead of the episode file's "
-          "guidance law ('ppo': the policy shipped with drl_guidance; a .onnx file: served by "
-          "onnxruntime, torch not imported; '': keep it)"),
+          "guidance law ('ppo': the policy drl_guidance ships for the episode's task; a .onnx "
+          "file: served by onnxruntime, torch not imported; '': keep it)"),
     Param('horizon', 1.0, 'inputs stamped more than this many sim seconds after the next '
           'guidance tick, or after the newest input taken, are rejected: nothing of the graph '
           'is that far ahead', 0.01, 100.0),

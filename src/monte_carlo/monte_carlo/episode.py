@@ -29,7 +29,7 @@ from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml, to_
 from .campaign_command import assignment
 from .core.scenario_file import merge
 from .figures import plot_ee_errors
-from .motion_sync_system import check_duration, check_trained_for, guidance_setup
+from .motion_sync_system import check_duration, guidance_setup
 
 #: The scenario of either task ``spacegnc episode`` runs.
 Scenario = MotionSyncScenario | post_grasp.PostGraspScenario
@@ -93,9 +93,7 @@ def guided_setup(chosen: Scenario, guidance: str) -> EpisodeSetup:
     """The scenario's setup with ``--guidance`` (a bad policy file, or one trained for another
     task, is a bad scenario)."""
     setup = setup_of(chosen)
-    guided = guidance_setup(setup.guidance, guidance)
-    check_trained_for(guided, setup.monitor.task, guidance)
-    return replace(setup, guidance=guided)
+    return replace(setup, guidance=guidance_setup(setup.guidance, guidance))
 
 
 def failures(chosen: Scenario) -> str:

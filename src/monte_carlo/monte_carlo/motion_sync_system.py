@@ -107,25 +107,6 @@ def guidance_setup(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
         raise ValueError(f'guidance: cannot use {guidance!r}: {exc}') from None
 
 
-#: Tasks whose learned guidance must have been trained for them (``meta.trained_by``): a
-#: motion-synchronisation policy has learnt another goal, and would fly a grasped target with
-#: the same observation size. Motion synchronisation takes ``joint_failure``'s policies too (the
-#: same task, with locks).
-TRAINED_FOR_TASK = ('post_grasp',)
-
-
-def check_trained_for(setup: GuidanceSetup, task: str, guidance: str) -> None:
-    """A ValueError naming ``guidance`` unless a learned ``setup`` fits ``task``."""
-    if setup.kind != 'policy' or task not in TRAINED_FOR_TASK:
-        return
-    from drl_guidance.core.policy_check import check_task
-    from drl_guidance.core.selection import load_any_policy  # torch or onnxruntime: only here
-    try:
-        check_task(load_any_policy(setup.policy_file), task)
-    except (OSError, ValueError) as exc:
-        raise ValueError(f'guidance: cannot use {guidance!r}: {exc}') from None
-
-
 def run_setup(spec: RunSpec, scenario: MotionSyncScenario, task: Task = TASK) -> EpisodeSetup:
     setup = task.setup(scenario)
     return replace(setup, guidance=guidance_setup(setup.guidance, spec.campaign.guidance))

@@ -18,12 +18,10 @@ from typing import Any
 import numpy as np
 from episode_loop.tasks.post_grasp import TASK, PostGraspScenario
 
-from .core.scenario_file import CampaignSpec, RunSpec
+from .core.scenario_file import RunSpec
 from .motion_sync_system import (
     SERIES_RATE_HZ,
     MotionSyncSystem,
-    check_trained_for,
-    guidance_setup,
     result_columns,
 )
 
@@ -38,13 +36,6 @@ class PostGraspSystem(MotionSyncSystem):
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
                'final_attitude_deg', 'final_ee_attitude_deg', 'max_joint_angle_deg',
                'final_joint_angle_deg', 'min_singular_value', 'duration')
-
-    def validate(self, campaign: CampaignSpec) -> None:
-        """The motion_sync checks, and a learned guidance trained for this task (there is no
-        shipped post-grasp policy: ``ppo`` names the motion-synchronisation one)."""
-        super().validate(campaign)
-        setup = guidance_setup(TASK.setup(PostGraspScenario()).guidance, campaign.guidance)
-        check_trained_for(setup, self.name, campaign.guidance)
 
     def row(self, spec: RunSpec, scenario: PostGraspScenario,
             result: Mapping[str, Any]) -> dict:

@@ -43,6 +43,7 @@ from torch import nn
 
 from .policy_check import (
     MAX_HIDDEN,
+    SHIPPED_POLICIES,
     SHIPPED_POLICY,
     LoadedPolicy,
     PolicyGuidance,
@@ -52,8 +53,9 @@ from .policy_check import (
     read_once_per_version,
 )
 
-__all__ = ['FORMAT', 'MAX_HIDDEN', 'SHIPPED_POLICY', 'ActorNetwork', 'Policy', 'PolicyGuidance',
-           'check_fit', 'check_task', 'load_policy', 'policy_digest', 'save_policy']
+__all__ = ['FORMAT', 'MAX_HIDDEN', 'SHIPPED_POLICIES', 'SHIPPED_POLICY', 'ActorNetwork', 'Policy',
+           'PolicyGuidance', 'check_fit', 'check_task', 'load_policy', 'policy_digest',
+           'save_policy']
 
 FORMAT = 'spacegnc-policy/1'
 ACTIVATIONS = {'tanh': nn.Tanh, 'relu': nn.ReLU}

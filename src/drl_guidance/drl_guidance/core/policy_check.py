@@ -26,8 +26,17 @@ from space_manipulator_dynamics.core.model import ServicerModel
 from .observation import build_observation, observation_layout, observation_size
 from .setpoint_leak import SetpointLeak
 
-#: The PPO policy shipped with the package (``guidance: ppo``).
-SHIPPED_POLICY = Path(__file__).resolve().parents[1] / 'policies' / 'motion_sync_ppo.pt'
+POLICIES = Path(__file__).resolve().parents[1] / 'policies'
+#: The PPO policy shipped for each task (``guidance: ppo`` in an episode of that task).
+SHIPPED_POLICIES = {'motion_sync': POLICIES / 'motion_sync_ppo.pt',
+                    'post_grasp': POLICIES / 'post_grasp_ppo.pt'}
+#: Motion synchronisation's, the first and the one other tasks start from (``--init ppo``).
+SHIPPED_POLICY = SHIPPED_POLICIES['motion_sync']
+#: Tasks whose learned guidance must have been trained for them (``meta.trained_by``): a
+#: motion-synchronisation policy has learnt another goal, and would fly a grasped target with
+#: the same observation size. Motion synchronisation takes ``joint_failure``'s policies too (the
+#: same task, with locks).
+TRAINED_FOR_TASK = ('post_grasp',)
 #: The activations an actor's hidden layers may use (names as in the metadata).
 ACTIVATION_NAMES = ('relu', 'tanh')
 #: What follows the actor's last layer (optional ``meta.output``; ``linear`` when absent).
@@ -141,6 +150,14 @@ def check_fit(policy: LoadedPolicy, model: ServicerConfig) -> ServicerModel:
         raise ValueError(f'{where}: meta.max_joint_rate {policy.max_joint_rate} rad/s exceeds '
                          f"the arm's joint velocity limit {limit} rad/s")
     return servicer
+
+
+def shipped_policy(task: str) -> Path:
+    """The policy ``ppo`` names in an episode of ``task``; a ValueError if none is shipped."""
+    if task not in SHIPPED_POLICIES:
+        raise ValueError(f"no policy is shipped for the task {task!r} (ppo: "
+                         f"{', '.join(SHIPPED_POLICIES)}); give a policy file")
+    return SHIPPED_POLICIES[task]
 
 
 def check_task(policy: LoadedPolicy, task: str) -> None:

@@ -12,7 +12,7 @@ from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 
 from .classical import DlsConfig, DlsGuidance
-from .policy_check import SHIPPED_POLICY, LoadedPolicy
+from .policy_check import LoadedPolicy
 from .setpoint_leak import SetpointLeak
 
 Guidance = Callable[[NavState], NDArray[np.float64]]
@@ -47,15 +47,19 @@ def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
     """``setup`` with the guidance law named by ``guidance``.
 
     ``classical`` (damped least squares), ``classical_aware`` (the same without the columns
-    of the joints the plant's health reports locked), ``ppo`` (the policy shipped with the
-    package) or the path of a policy file (``.onnx``: served by onnxruntime); a policy is
+    of the joints the plant's health reports locked), ``ppo`` (the policy shipped for the
+    setup's task) or the path of a policy file (``.onnx``: served by onnxruntime); a policy is
     loaded here once and checked against the setup's arm (its digest, one action per joint, its
-    rate bound), so a bad file fails before any episode.
+    rate bound) and, for a task of ``TRAINED_FOR_TASK``, against the task it was trained for,
+    so a bad file fails before any episode.
     """
     if guidance in ('classical', 'classical_aware'):
         kind = 'dls' if guidance == 'classical' else 'dls_aware'
         return replace(setup, kind=kind, policy_file='')
-    from .policy_check import check_fit
-    path = SHIPPED_POLICY if guidance == 'ppo' else Path(guidance).expanduser().resolve()
-    check_fit(load_any_policy(path), setup.model)
-    return replace(setup, kind='policy', policy_file=str(path))
+    from .policy_check import TRAINED_FOR_TASK, check_fit, check_task, shipped_policy
+    path = shipped_policy(setup.task) if guidance == 'ppo' else Path(guidance).expanduser()
+    policy = load_any_policy(path.resolve())
+    check_fit(policy, setup.model)
+    if setup.task in TRAINED_FOR_TASK:
+        check_task(policy, setup.task)
+    return replace(setup, kind='policy', policy_file=str(path.resolve()))

@@ -11,6 +11,7 @@ import pytest
 import torch
 from drl_guidance.core.observation import MAX_JOINT_RATE, OBSERVATION_SIZE
 from drl_guidance.core.policy import (
+    SHIPPED_POLICIES,
     SHIPPED_POLICY,
     ActorNetwork,
     load_policy,
@@ -164,6 +165,14 @@ def test_select_guidance_names_classical_a_file_and_fails_early(policy_file, tmp
         GuidanceSetup(kind='policy')
 
 
+def test_ppo_names_the_policy_shipped_for_the_episodes_task():
+    for task, path in SHIPPED_POLICIES.items():
+        assert select_guidance(GuidanceSetup(task=task), 'ppo').policy_file == str(path)
+        assert load_policy(path).meta['trained_by'] == f'spacegnc train {task}'
+    with pytest.raises(ValueError, match="no policy is shipped for the task 'capture'"):
+        select_guidance(GuidanceSetup(task='capture'), 'ppo')
+
+
 def _motion_sync_scenario() -> MotionSyncScenario:
     return replace(MotionSyncScenario(omega_trg_deg=2.0, base_offset=(0.1, -0.05, 0.02),
                                       joint_offsets_deg=(5, -4, 3, 2, -6, 1, 4)), duration=3.0)
@@ -178,12 +187,14 @@ def _post_grasp_scenario() -> post_grasp.PostGraspScenario:
 
 @pytest.mark.parametrize('env_type, make_scenario', [(MotionSyncEnv, _motion_sync_scenario),
                                                      (PostGraspEnv, _post_grasp_scenario)])
-def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(policy_file, env_type,
+def test_policy_guidance_acts_as_the_env_does_with_the_mean_action(tmp_path, env_type,
                                                                    make_scenario):
     """The deployed callable and the training env see the same observations and command the
     same rates (post-grasp: through the same set-point anti-windup), so an in-process episode
     with the policy is the env's episode."""
     scenario = make_scenario()
+    policy_file = save_policy(tmp_path / 'p.pt', _actor().state_dict(),
+                              {**META, 'trained_by': f'spacegnc train {env_type.task.name}'})
     policy = load_policy(policy_file)
     env = env_type()
     obs, _ = env.reset(options={'scenario': scenario})

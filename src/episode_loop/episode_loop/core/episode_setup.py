@@ -38,6 +38,7 @@ class GuidanceSetup:
     :param model: the kinematic model guidance uses (the controller's, not the plant's).
     :param nominal_joints: (n,) null-space target, rad.
     :param arm_q0: (n,) the set-point the first segment starts from, rad.
+    :param task: the episode's task (``ppo`` names the policy shipped for it).
     :param setpoint_leak: 1/s, the set-point anti-windup around whichever law guides (0: off;
         paper 001's unknown held target: see ``drl_guidance.core.setpoint_leak``).
     """
@@ -49,6 +50,7 @@ class GuidanceSetup:
     nominal_joints: tuple[float, ...] = ()
     arm_q0: tuple[float, ...] = ()
     setpoint_leak: float = 0.0
+    task: str = 'motion_sync'
 
     def __post_init__(self) -> None:
         require_choice('kind', self.kind, GUIDANCE_KINDS)

@@ -257,7 +257,7 @@ def episode_setup(scenario: CaptureScenario) -> EpisodeSetup:
                                    arm_q0=Q0, rate_hz=sc.controller_rate_hz,
                                    setpoint_period=sc.guidance_period),
         guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
-                               nominal_joints=Q0, arm_q0=Q0),
+                               nominal_joints=Q0, arm_q0=Q0, task=CaptureTask.name),
         monitor=MonitorSetup(CaptureTask.name, Thresholds(sc.capture_radius, 180.0, sc.monitor_dt),
                              sc.duration, sc.monitor_dt, sc.guidance_period,
                              sc.min_singular_value, sc.servicer),

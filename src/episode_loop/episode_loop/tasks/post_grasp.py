@@ -308,7 +308,7 @@ def episode_setup(scenario: PostGraspScenario) -> EpisodeSetup:
                                    setpoint_period=sc.guidance_period),
         guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
                                nominal_joints=tuple(np.deg2rad(Q_M0_DEG).tolist()),
-                               arm_q0=arm_q0, setpoint_leak=sc.setpoint_leak),
+                               arm_q0=arm_q0, setpoint_leak=sc.setpoint_leak, task=NAME),
         monitor=MonitorSetup(NAME, sc.thresholds, sc.duration, sc.monitor_dt,
                              sc.guidance_period, sc.min_singular_value, servicer),
     )

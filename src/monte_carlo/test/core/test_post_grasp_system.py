@@ -2,9 +2,12 @@
 
 import numpy as np
 import pytest
+from drl_guidance.core.policy_check import SHIPPED_POLICIES, SHIPPED_POLICY
+from episode_loop.tasks.post_grasp import TASK, PostGraspScenario
 from monte_carlo.campaign import load_campaign, shipped_scenarios
 from monte_carlo.core.scenario_file import parse_campaign, run_spec
 from monte_carlo.core.systems import get_system
+from monte_carlo.motion_sync_system import guidance_setup
 from monte_carlo.post_grasp_system import SYSTEM
 
 CASES = ('post_grasp', 'post_grasp_mass', 'post_grasp_spherical', 'post_grasp_spin',
@@ -58,9 +61,15 @@ def test_a_run_gives_paper_001s_columns_on_the_ball_joint():
 
 
 def test_a_policy_trained_for_another_task_is_refused_naming_the_field():
-    with pytest.raises(ValueError, match=r"^guidance: cannot use 'ppo': .*meta\.trained_by "
-                                         r"is 'spacegnc train motion_sync'"):
-        SYSTEM.validate(campaign(guidance='ppo'))
+    with pytest.raises(ValueError, match=r"^guidance: cannot use '.*motion_sync_ppo.pt': "
+                                         r".*meta\.trained_by is 'spacegnc train motion_sync'"):
+        SYSTEM.validate(campaign(guidance=str(SHIPPED_POLICY)))
+
+
+def test_ppo_names_the_policy_shipped_for_post_grasp():
+    SYSTEM.validate(campaign(guidance='ppo'))
+    setup = guidance_setup(TASK.setup(PostGraspScenario()).guidance, 'ppo')
+    assert setup.policy_file == str(SHIPPED_POLICIES['post_grasp'])
 
 
 def test_a_law_that_is_no_policy_needs_no_training():
