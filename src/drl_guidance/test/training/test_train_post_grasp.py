@@ -9,6 +9,7 @@ from drl_guidance.core.policy import load_policy
 from drl_guidance.env import POST_GRASP_ENV_ID, PostGraspEnv
 from drl_guidance.training.command import default_config, load_config
 from drl_guidance.training.config import ImitationConfig, PostGraspTrainConfig, PpoConfig
+from drl_guidance.training.policy_change import policy_change
 from drl_guidance.training.run import train
 from episode_loop.tasks.post_grasp import PostGraspScenario
 
@@ -43,6 +44,10 @@ def test_a_tiny_run_leaves_a_policy_with_its_provenance(tmp_path):
     provenance = yaml.safe_load((out / 'policy.yaml').read_text())
     assert provenance['config']['randomisation']['mass'] is None        # case 1 only
     assert (out / 'training_curve.png').is_file()
+    change = policy_change(out, episodes=1, duration=6.0)
+    assert change['states'] == 20                                       # 6 s of 0.3 s steps
+    assert 0.0 < change['weights_relative_change'] < 1.0                # PPO moved it, a little
+    assert 0.0 < change['action_change_rms'] <= change['action_change_max']
 
 
 def test_the_shipped_config_is_paper_001s_case_1_with_the_papers_networks():
