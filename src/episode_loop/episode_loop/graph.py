@@ -48,6 +48,25 @@ loopback), and that no other spacegnc graph has claimed: a graph holds an exclus
 ``<tmp>/spacegnc-domains/<d>.lock`` from the pick to its end, so graphs started at the same
 instant (a campaign's workers) never share one before their nodes bind its ports. A ``--domain-id``
 given is used as it is (e.g. to join rviz on purpose).
+
+Transport. On this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``, the default) the nodes
+talk UDP on the loopback interface only, through a Fast DDS participant profile the launcher
+writes to ``run_dir`` (:data:`LOOPBACK_PROFILE`), with the range ``SYSTEM_DEFAULT`` so that
+rmw_fastrtps takes the profile's transports (for ``LOCALHOST`` it sets shared memory and UDP
+on every interface itself, whatever the profile says). Fast DDS's shared-memory transport lost
+graphs for good under load: in a lockstep stall of the shipped-policy test (1 run in 17 beside
+a second graph test on the 2 shared cores) ``plant_sim`` was deaf to what was sent to it after
+tick 0 went out: the controller had published the efforts of tick 0 and the plant never took
+them, and a participant that joined later got neither its states nor its discovery info, while
+the peers it had reached before still got what it sent. Nothing died, nothing was rejected, no
+timeout fired. The likely mechanism, documented Fast DDS behaviour: a process opening a
+shared-memory port judges it dead when the port's listeners do not answer a health check
+within ``healthy_check_timeout_ms`` (1 s) and creates it anew, which leaves a live but starved
+(or one SIGKILLed elsewhere: the ``fastrtps_port70xx`` ports are shared by the participants of
+every domain on the host) listener on the old one. UDP keeps no such state: the kernel queues
+what a starved node has not read yet, and reliable QoS resends what a full queue dropped.
+Bound to 127.0.0.1 the nodes are also unreachable from the network (rmw's ``LOCALHOST`` binds
+0.0.0.0). Another range (``SUBNET``: docker compose, rviz on another host) is left as it is.
 """
 
 from __future__ import annotations
@@ -87,6 +106,49 @@ EPISODE_NODES = tuple((node.package, node.executable) for node in EPISODE_GRAPH
 
 #: What starts one node: (label, package, executable, ``--ros-args`` arguments).
 Command = tuple[str, str, str, list[str]]
+
+#: The Fast DDS participant profile of a graph's nodes on one host: UDPv4 on 127.0.0.1 only
+#: (no shared-memory transport), discovery by unicast to the ports of participants 0 to 31 of
+#: the domain (Fast DDS's default is 4: a graph has 7 to 9; no multicast locator: the empty
+#: unicast one keeps Fast DDS from adding it, as rmw does).
+LOOPBACK_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>loopback_udp</transport_id>
+      <type>UDPv4</type>
+      <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="spacegnc_graph" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <metatrafficUnicastLocatorList><locator/></metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+      <userTransports><transport_id>loopback_udp</transport_id></userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
+</profiles>
+"""
+#: Where a graph writes :data:`LOOPBACK_PROFILE`, in its ``run_dir``.
+PROFILE_FILE = 'fastdds_loopback.xml'
+
+
+def transport_environment(run_dir: Path, discovery_range: str) -> dict[str, str]:
+    """The environment that puts a graph's nodes on :data:`LOOPBACK_PROFILE` when they run on
+    this host only (``discovery_range`` ``LOCALHOST``; the profile is written to ``run_dir``);
+    another range as it is."""
+    if discovery_range != 'LOCALHOST':
+        return {'ROS_AUTOMATIC_DISCOVERY_RANGE': discovery_range}
+    profile = Path(run_dir) / PROFILE_FILE
+    profile.write_text(LOOPBACK_PROFILE)
+    return {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SYSTEM_DEFAULT',
+            'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)}
 
 
 def executable(package: str, name: str) -> Path:
@@ -426,6 +488,7 @@ class EpisodeGraph:
     _claim: IO[str] | None = field(default=None, init=False, repr=False)
     _shm: dict[str, set[str]] = field(default_factory=dict, init=False, repr=False)
     _lost: str = field(default='', init=False, repr=False)
+    _transport: dict[str, str] = field(default_factory=dict, init=False, repr=False)
 
     #: The node table this graph starts from.
     nodes: ClassVar[tuple[NodeSpec, ...]] = EPISODE_GRAPH
@@ -444,6 +507,8 @@ class EpisodeGraph:
         """Run to the verdict (or ``timeout`` wall seconds); always stops every process."""
         remove_recorded_shm(self.run_dir)       # a graph killed here with its launcher
         episode_file = write_episode_file(self.setup, self.run_dir)
+        self._transport = transport_environment(
+            self.run_dir, os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST'))
         result_file = self.run_dir / 'result.json'
         result_file.unlink(missing_ok=True)
         start = time.monotonic()
@@ -493,9 +558,7 @@ class EpisodeGraph:
         """Start executable ``name`` of ``package``; ``label`` (default ``name``) names its
         process and log when one executable runs several times (one guidance per chaser)."""
         label = label or name
-        env = {**os.environ, 'ROS_DOMAIN_ID': str(self.domain_id),
-               'ROS_AUTOMATIC_DISCOVERY_RANGE': os.environ.get(
-                   'ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST'),
+        env = {**os.environ, 'ROS_DOMAIN_ID': str(self.domain_id), **self._transport,
                'PYTHONUNBUFFERED': '1'}
         ros_args = ['--ros-args', *args]
         if self.namespace:
