@@ -37,6 +37,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from episode_loop.core.loop import EpisodeSim
+from episode_loop.core.nav_state import NavState
 from episode_loop.core.pose_errors import PoseErrors
 from episode_loop.core.task import Task
 from episode_loop.tasks import post_grasp
@@ -90,6 +91,7 @@ class MotionSyncEnv(gym.Env):
         self.servicer: ServicerModel | None = None
         self._potential = 0.0
         self._leak: SetpointLeak | None = None
+        self._nav: NavState | None = None
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[NDArray[np.float32], dict]:
@@ -124,7 +126,7 @@ class MotionSyncEnv(gym.Env):
         action = np.asarray(action, dtype=float).reshape(-1).clip(-1.0, 1.0)
         rates = action * self.max_joint_rate
         if self._leak is not None:        # as the guidance serves the policy (PolicyGuidance)
-            rates = self._leak.apply(rates, self.sim.nav_state().joints, self.max_joint_rate)
+            rates = self._leak.apply(rates, self._nav.joints, self.max_joint_rate)
         _, errors = self.sim.step(rates)[-1]   # the last 10 Hz sample
         potential = apf_potential(errors)
         inside = self.sim.setup.monitor.thresholds.inside(errors)
@@ -137,7 +139,8 @@ class MotionSyncEnv(gym.Env):
                 bool(self.sim.done), info)
 
     def _observation(self) -> NDArray[np.float32]:
-        return build_observation(self.sim.nav_state(), self.servicer, self.sim.last_rates,
+        self._nav = self.sim.nav_state()      # also what the next step's anti-windup reads
+        return build_observation(self._nav, self.servicer, self.sim.last_rates,
                                  max_joint_rate=self.max_joint_rate,
                                  failure_context=self.failure_context)
 

@@ -57,9 +57,10 @@ def select_guidance(setup: GuidanceSetup, guidance: str) -> GuidanceSetup:
         kind = 'dls' if guidance == 'classical' else 'dls_aware'
         return replace(setup, kind=kind, policy_file='')
     from .policy_check import TRAINED_FOR_TASK, check_fit, check_task, shipped_policy
-    path = shipped_policy(setup.task) if guidance == 'ppo' else Path(guidance).expanduser()
-    policy = load_any_policy(path.resolve())
+    path = (shipped_policy(setup.task) if guidance == 'ppo'
+            else Path(guidance).expanduser()).resolve()
+    policy = load_any_policy(path)
     check_fit(policy, setup.model)
     if setup.task in TRAINED_FOR_TASK:
         check_task(policy, setup.task)
-    return replace(setup, kind='policy', policy_file=str(path.resolve()))
+    return replace(setup, kind='policy', policy_file=str(path))

@@ -18,20 +18,14 @@ import numpy as np
 import torch
 
 from ..core.policy import load_policy
-from ..env import MotionSyncEnv, PostGraspEnv
-
-#: The environment of each task whose training warm-starts (``trained_by`` names the task).
-ENVS = {'motion_sync': MotionSyncEnv, 'post_grasp': PostGraspEnv}
+from .run import ENVS, actor_state
 
 
 def policy_change(run_dir: Path, episodes: int = 2, seed: int = 101,
                   duration: float = 420.0) -> dict[str, float]:
     """The figures of the module docstring for the run in ``run_dir``."""
     final = load_policy(run_dir / 'policy.pt')
-    checkpoint = torch.load(run_dir / 'warm_start.pt', weights_only=True)['policy']
-    # SB3 names the actor's hidden layers mlp_extractor.policy_net.*, the policy file policy_net.*
-    warm_weights = {name: checkpoint[name if name in checkpoint else f'mlp_extractor.{name}']
-                    for name in final.actor.state_dict()}
+    warm_weights = actor_state(torch.load(run_dir / 'warm_start.pt', weights_only=True)['policy'])
     changed = sum(float(((value - warm_weights[name]) ** 2).sum())
                   for name, value in final.actor.state_dict().items())
     size = sum(float((value ** 2).sum()) for value in warm_weights.values())

@@ -101,6 +101,13 @@ def _append_row(path: Path, fields: tuple[str, ...], row: dict[str, Any]) -> Non
         writer.writerow(row)
 
 
+def actor_state(policy_state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The actor's tensors of an SB3 policy's ``state_dict``, named as a policy file names
+    them (``mlp_extractor.policy_net.*`` -> ``policy_net.*``, ``action_net.*``)."""
+    return {key.removeprefix('mlp_extractor.'): value for key, value in policy_state.items()
+            if key.startswith(('mlp_extractor.policy_net.', 'action_net.'))}
+
+
 #: The environment of each task trained on.
 ENVS = {'motion_sync': MotionSyncEnv, 'post_grasp': PostGraspEnv}
 
@@ -323,9 +330,7 @@ class TrainingRun:
 
     def export(self, model: PPO, wall: float, episodes: int) -> Path:
         """The actor as a weights-only policy file, with its provenance next to it."""
-        state = model.policy.state_dict()
-        actor = {key.removeprefix('mlp_extractor.'): value for key, value in state.items()
-                 if key.startswith(('mlp_extractor.policy_net.', 'action_net.'))}
+        actor = actor_state(model.policy.state_dict())
         cfg = self.config
         provenance = {
             'trained_by': ('spacegnc train joint_failure' if cfg.draws_failures
