@@ -9,3 +9,6 @@
     # wall seconds without any input, after the first, that stand for a lost plant_sim when its
     # liveliness is not held (the liveliness lease)
     silence_timeout: 5.0
+    # wall seconds the liveliness publisher of a watched node may be on the graph, its liveliness
+    # never held, before the node counts as lost (DDS asserts a live one 3.3 s after it appears)
+    liveliness_timeout: 8.0

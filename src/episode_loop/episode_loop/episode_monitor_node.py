@@ -9,10 +9,16 @@ writes to ``result_file``. It also listens to ``servicer/joint_health`` at its s
 reported locked (``failures``: ``5@120.00``), as a telemetry ground station would.
 
 A watched node that dies ends the episode, ``lost_node:<name>``: its liveliness lapses. A node
-killed before the monitor matched its liveliness has none to lapse; for the plant, the source
-of every state judged here, silence stands in: no input for ``silence_timeout`` wall seconds
-after the first, with the plant's liveliness not held, is a lost plant (found by the fault
-matrix: ``plant_sim`` killed at 0.7 s under load, before the match).
+killed before its liveliness was held here has none to lapse (found by the fault matrix under
+load: ``plant_sim`` killed at 0.7 s, ``ctc_controller`` at 0.9 s). Two signs stand in:
+
+- its liveliness publisher on the graph for ``liveliness_timeout`` wall seconds, its liveliness
+  never held: DDS asserts a live one by itself 2/3 of the lease (3.3 s) after it appears, so
+  one still unasserted past that died (its discovery entry outlives it by the participant
+  lease, 20 s);
+- for the plant, the source of every state judged here, silence: no input for
+  ``silence_timeout`` wall seconds after the first, its liveliness not held (a plant killed
+  before even its publisher was discovered).
 """
 
 from __future__ import annotations
@@ -60,6 +66,9 @@ PARAMS = (
     Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
           'stand for a lost plant_sim when its liveliness is not held (the liveliness lease)',
           0.1, 3600.0),
+    Param('liveliness_timeout', 8.0, 'wall seconds the liveliness publisher of a watched node may '
+          'be on the graph, its liveliness never held, before the node counts as lost (DDS '
+          'asserts a live one 3.3 s after it appears)', 0.1, 3600.0),
 )
 
 #: The node whose silence the monitor judges: it publishes every true state.
@@ -93,16 +102,19 @@ class EpisodeMonitorNode(GraphNode):
         self._rejections = self.rejections
         self._status = T.publisher(self, T.STATUS)
         self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
-        self._alive: dict[str, int] = {}            # watched node -> its liveliness' count
+        self._watched: tuple[str, ...] = tuple(params['watch_nodes'])
+        self._held: set[str] = set()                # watched nodes whose liveliness was held
+        self._unasserted: dict[str, float] = {}     # never held -> monotonic s its publisher came
         self._heard: float | None = None            # monotonic s of the last input
         self._silence_timeout = params['silence_timeout']
-        if PLANT in params['watch_nodes']:
-            self.create_timer(min(0.5, self._silence_timeout / 4), self._on_silence_timer,
-                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._liveliness_timeout = params['liveliness_timeout']
+        if self._watched:
+            self.create_timer(min(0.5, self._silence_timeout / 4, self._liveliness_timeout / 4),
+                              self._on_watch_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         subscribe_by_stamp(self, T.JOINT_HEALTH,
                            lambda ns: self._verdict is None and ns % self._sample_ns == 0,
                            self._on_health)
-        for name in params['watch_nodes']:
+        for name in self._watched:
             T.subscription(
                 self, T.alive(name), lambda _msg: None,
                 event_callbacks=SubscriptionEventCallbacks(
@@ -162,20 +174,34 @@ class EpisodeMonitorNode(GraphNode):
 
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
         """A watched node whose liveliness lapses (its process died) ends the episode."""
-        self._alive[name] = info.alive_count
+        if info.alive_count > 0:
+            self._held.add(name)
         if self._verdict is None and info.alive_count == 0 and info.alive_count_change < 0:
             self.get_logger().error(f'lost node {name}')
             self._finish(False, cause=f'lost_node:{name}')
 
-    def _on_silence_timer(self) -> None:
-        """A plant silent past ``silence_timeout`` whose liveliness is not held is lost (one
-        that is held lapses by itself if the plant died, naming it; silence alone is not a
-        death: a stalled graph waits for the launcher's timeout)."""
-        if (self._verdict is None and self._heard is not None and not self._alive.get(PLANT)
-                and time.monotonic() - self._heard > self._silence_timeout):
-            self.get_logger().error(f'lost node {PLANT} (no input for '
-                                    f'{self._silence_timeout:g} s, its liveliness never held)')
-            self._finish(False, cause=f'lost_node:{PLANT}')
+    def _on_watch_timer(self) -> None:
+        """Name a watched node lost that died before its liveliness was held (the module's two
+        signs). One whose liveliness was held lapses by itself if it died; silence alone is not
+        a death: a stalled graph waits for the launcher's timeout."""
+        if self._verdict is not None:
+            return
+        now = time.monotonic()
+        for name in self._watched:
+            if name in self._held or not self.count_publishers(T.alive(name).name):
+                continue
+            if now - self._unasserted.setdefault(name, now) > self._liveliness_timeout:
+                self._lost_unheld(name, f'its liveliness publisher on the graph for '
+                                  f'{self._liveliness_timeout:g} s, never asserted')
+                return
+        if (PLANT in self._watched and PLANT not in self._held and self._heard is not None
+                and now - self._heard > self._silence_timeout):
+            self._lost_unheld(PLANT, f'no input for {self._silence_timeout:g} s, its '
+                              f'liveliness never held')
+
+    def _lost_unheld(self, name: str, why: str) -> None:
+        self.get_logger().error(f'lost node {name} ({why})')
+        self._finish(False, cause=f'lost_node:{name}')
 
     # --- judging, tick by tick in time order -----------------------------------------------
     def _run(self) -> None:

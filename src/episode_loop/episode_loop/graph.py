@@ -596,9 +596,11 @@ class EpisodeGraph:
                 # was starving this process, and its SIGXCPU (the budget) is the consequence.
                 name, process = min(dead, key=lambda d: d[1].returncode == -signal.SIGXCPU)
                 self._lost = name
-                # The monitor notices a lost node within its liveliness lease: give its
-                # verdict (which names the node) time to reach the disk.
-                settle = time.monotonic() + (0.0 if name in self.judges else 10.0)
+                # The monitor notices a lost node within its liveliness lease (5 s), or, one
+                # killed before that was held, 8 s after its publisher came (its
+                # liveliness_timeout): give its verdict, which names the node, time to reach
+                # the disk.
+                settle = time.monotonic() + (0.0 if name in self.judges else 12.0)
                 while time.monotonic() < settle and not result_file.is_file():
                     time.sleep(0.05)
                 return f'node {name} exited with code {process.returncode}'
