@@ -7,8 +7,6 @@
     # the recorder of a run that records nothing, is never lost)
     watch_nodes: [plant_sim, target_sim, nav_noise, guidance, ctc_controller, state_publisher, recorder]
     # wall seconds without any input, after the first, that stand for a lost plant_sim when its
-    # liveliness is not held (the liveliness lease)
+    # liveliness was never held (twice that: for any watched node on the graph whose liveliness
+    # was never held)
     silence_timeout: 5.0
-    # wall seconds the liveliness publisher of a watched node may be on the graph, its liveliness
-    # never held, before the node counts as lost (DDS asserts a live one 3.3 s after it appears)
-    liveliness_timeout: 8.0

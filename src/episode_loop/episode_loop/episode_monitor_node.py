@@ -10,15 +10,17 @@ reported locked (``failures``: ``5@120.00``), as a telemetry ground station woul
 
 A watched node that dies ends the episode, ``lost_node:<name>``: its liveliness lapses. A node
 killed before its liveliness was held here has none to lapse (found by the fault matrix under
-load: ``plant_sim`` killed at 0.7 s, ``ctc_controller`` at 0.9 s). Two signs stand in:
-
-- its liveliness publisher on the graph for ``liveliness_timeout`` wall seconds, its liveliness
-  never held: DDS asserts a live one by itself 2/3 of the lease (3.3 s) after it appears, so
-  one still unasserted past that died (its discovery entry outlives it by the participant
-  lease, 20 s);
-- for the plant, the source of every state judged here, silence: no input for
-  ``silence_timeout`` wall seconds after the first, its liveliness not held (a plant killed
-  before even its publisher was discovered).
+load: ``plant_sim`` killed at 0.7 s, ``ctc_controller`` at 0.9 s); silence stands in, as a
+lockstep graph stops when any of its nodes does. No input for ``silence_timeout`` wall seconds
+after the first, the plant's liveliness never held, is a lost plant (the source of every state
+judged here); no input for twice that, a node on the graph through that whole silence (its
+liveliness publisher there: it outlives a killed node by the participant lease, 20 s) whose
+liveliness was never held is lost. Twice, so that a node whose liveliness was held lapses first
+(within the 5 s lease) and is the one named. A healthy graph is never silent, so neither rule
+can end one; a realtime plant goes on publishing in its safe hold, so there only the launcher
+names a node killed that early. (Liveliness alone, a publisher on the graph for 8 s that never
+asserted it, was tried: in 1 of 45 fault trials the monitor had not held a live recorder's
+liveliness 8 s after its publisher came, and named it instead of the node killed.)
 """
 
 from __future__ import annotations
@@ -64,11 +66,8 @@ PARAMS = (
           'nodes whose disappearance from the graph ends the episode as a failure (one that '
           'never came, the recorder of a run that records nothing, is never lost)'),
     Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
-          'stand for a lost plant_sim when its liveliness is not held (the liveliness lease)',
-          0.1, 3600.0),
-    Param('liveliness_timeout', 8.0, 'wall seconds the liveliness publisher of a watched node may '
-          'be on the graph, its liveliness never held, before the node counts as lost (DDS '
-          'asserts a live one 3.3 s after it appears)', 0.1, 3600.0),
+          'stand for a lost plant_sim when its liveliness was never held (twice that: for any '
+          'watched node on the graph whose liveliness was never held)', 0.1, 3600.0),
 )
 
 #: The node whose silence the monitor judges: it publishes every true state.
@@ -104,13 +103,12 @@ class EpisodeMonitorNode(GraphNode):
         self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
         self._watched: tuple[str, ...] = tuple(params['watch_nodes'])
         self._held: set[str] = set()                # watched nodes whose liveliness was held
-        self._unasserted: dict[str, float] = {}     # never held -> monotonic s its publisher came
+        self._appeared: dict[str, float] = {}       # unheld node -> monotonic s it came
         self._heard: float | None = None            # monotonic s of the last input
         self._silence_timeout = params['silence_timeout']
-        self._liveliness_timeout = params['liveliness_timeout']
         if self._watched:
-            self.create_timer(min(0.5, self._silence_timeout / 4, self._liveliness_timeout / 4),
-                              self._on_watch_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self.create_timer(min(0.5, self._silence_timeout / 4), self._on_watch_timer,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         subscribe_by_stamp(self, T.JOINT_HEALTH,
                            lambda ns: self._verdict is None and ns % self._sample_ns == 0,
                            self._on_health)
@@ -181,26 +179,29 @@ class EpisodeMonitorNode(GraphNode):
             self._finish(False, cause=f'lost_node:{name}')
 
     def _on_watch_timer(self) -> None:
-        """Name a watched node lost that died before its liveliness was held (the module's two
-        signs). One whose liveliness was held lapses by itself if it died; silence alone is not
-        a death: a stalled graph waits for the launcher's timeout."""
+        """Name a watched node lost that died before its liveliness was held, by the graph's
+        silence (the module's two rules)."""
         if self._verdict is not None:
             return
         now = time.monotonic()
-        for name in self._watched:
-            if name in self._held or not self.count_publishers(T.alive(name).name):
-                continue
-            if now - self._unasserted.setdefault(name, now) > self._liveliness_timeout:
-                self._lost_unheld(name, f'its liveliness publisher on the graph for '
-                                  f'{self._liveliness_timeout:g} s, never asserted')
-                return
-        if (PLANT in self._watched and PLANT not in self._held and self._heard is not None
-                and now - self._heard > self._silence_timeout):
-            self._lost_unheld(PLANT, f'no input for {self._silence_timeout:g} s, its '
-                              f'liveliness never held')
+        for name in self._watched:          # when each unheld node came on the graph
+            if name not in self._held and self.count_publishers(T.alive(name).name):
+                self._appeared.setdefault(name, now)
+        if self._heard is None:
+            return
+        silent, long = now - self._heard, 2 * self._silence_timeout
+        if PLANT in self._watched and PLANT not in self._held and silent > self._silence_timeout:
+            self._lost_unheld(PLANT, f'no input for {self._silence_timeout:g} s')
+            return
+        # On the graph through the whole silence: not a node still starting (the guidance
+        # imports torch for seconds while a lockstep graph waits for it).
+        lost = [name for name, came in self._appeared.items()
+                if name not in self._held and silent > long and now - came > long]
+        if lost:
+            self._lost_unheld(lost[0], f'no input for {long:g} s, the node on the graph')
 
     def _lost_unheld(self, name: str, why: str) -> None:
-        self.get_logger().error(f'lost node {name} ({why})')
+        self.get_logger().error(f'lost node {name} ({why}, its liveliness never held)')
         self._finish(False, cause=f'lost_node:{name}')
 
     # --- judging, tick by tick in time order -----------------------------------------------

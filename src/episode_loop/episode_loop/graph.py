@@ -597,8 +597,8 @@ class EpisodeGraph:
                 name, process = min(dead, key=lambda d: d[1].returncode == -signal.SIGXCPU)
                 self._lost = name
                 # The monitor notices a lost node within its liveliness lease (5 s), or, one
-                # killed before that was held, 8 s after its publisher came (its
-                # liveliness_timeout): give its verdict, which names the node, time to reach
+                # killed before that was held, after 10 s of a lockstep graph's silence (twice
+                # its silence_timeout): give its verdict, which names the node, time to reach
                 # the disk.
                 settle = time.monotonic() + (0.0 if name in self.judges else 12.0)
                 while time.monotonic() < settle and not result_file.is_file():
