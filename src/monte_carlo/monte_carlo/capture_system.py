@@ -26,7 +26,7 @@ import numpy as np
 from drl_guidance.core.capture import CaptureGeometry, ResolvedRateConfig, ResolvedRateGuidance
 from drl_guidance.core.safety_filter import FilteredGuidance, SafetyFilter, SafetyFilterConfig
 from episode_loop.tasks.capture import TASK, CaptureScenario, reachable
-from episode_loop.tasks.capture_episode import run_capture
+from episode_loop.tasks.capture_episode import CaptureResult, run_capture
 from spacegnc_util.core.dataclass_io import from_dict
 from spacegnc_util.core.validation import require
 
@@ -57,6 +57,14 @@ def build_capture_guidance(scenario: CaptureScenario, name: str):
         return guidance, None
     safety = SafetyFilter(geometry, SafetyFilterConfig(rate_limit=scenario.joint_rate_limit))
     return FilteredGuidance(guidance, safety), safety
+
+
+def outcome(result: CaptureResult) -> tuple[bool, str]:
+    """``(success, cause)`` of a run: captured with no contact before; else ``collision``,
+    ``timeout`` or both."""
+    success = result.captured and not result.collided
+    return success, '' if success else '+'.join(
+        c for c, bad in (('collision', result.collided), ('timeout', not result.captured)) if bad)
 
 
 def scenario_of(campaign: CampaignSpec, parameters: Mapping[str, Any],
@@ -91,10 +99,7 @@ class CaptureSystem:
             scenario = scenario_of(spec.campaign, spec.parameters(), spec.rng(1))
             guidance, safety = build_capture_guidance(scenario, spec.campaign.guidance)
             result = run_capture(scenario, guidance)
-            success = result.captured and not result.collided
-            cause = '' if success else '+'.join(
-                c for c, bad in (('collision', result.collided),
-                                 ('timeout', not result.captured)) if bad)
+            success, cause = outcome(result)
             stats = safety.stats if safety is not None else None
             speed = float(sum(v * v for v in scenario.target_velocity) ** 0.5)
             yield {

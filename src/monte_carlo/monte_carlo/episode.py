@@ -1,5 +1,6 @@
 """One episode as ``spacegnc episode`` and ``spacegnc launch`` run it: motion synchronisation
-(paper 000), or post-grasp reconfiguration (paper 001: ``post_grasp``, or a file of its keys).
+(paper 000), or post-grasp reconfiguration (paper 001: ``post_grasp``, or a file of its keys);
+a capture episode (paper 003, in process only) is :mod:`.episode_capture`'s.
 
 ``episode``: in process, with the scenario's guidance or ``--guidance``, writing
 ``ee_errors.png`` and ``.csv``; ``launch``: the same scenario as the ROS graph of
@@ -28,6 +29,7 @@ from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml, to_
 
 from .campaign_command import assignment
 from .core.scenario_file import merge
+from .episode_capture import capture_episode, is_capture
 from .figures import plot_ee_errors
 from .motion_sync_system import check_duration, guidance_setup
 
@@ -115,16 +117,16 @@ def setup_of(chosen: Scenario) -> EpisodeSetup:
     return episode_setup(chosen)
 
 
-def _describe(args: argparse.Namespace, chosen) -> tuple[str, str]:
+def _describe(args: argparse.Namespace, chosen, guidance: str) -> tuple[str, str]:
     """The episode's first line and its figure's title."""
     joints = np.round(chosen.joint_offsets_deg, 1).tolist()
     if isinstance(chosen, post_grasp.PostGraspScenario):
-        return (f'post-grasp reconfiguration, {args.guidance} guidance, {args.scenario} seed '
+        return (f'post-grasp reconfiguration, {guidance} guidance, {args.scenario} seed '
                 f'{args.seed}: {chosen.target.mass:.1f} kg {chosen.payload_kind} target, goal '
                 f'offset {np.round(chosen.goal_offset, 3).tolist()} m, '
                 f'{np.linalg.norm(chosen.goal_rotation_deg):.1f} deg, joints q_m0 + {joints} deg',
                 f'seed {args.seed}, {chosen.target.mass:.0f} kg {chosen.payload_kind}')
-    return (f'motion synchronisation, {args.guidance} guidance, {args.scenario} seed '
+    return (f'motion synchronisation, {guidance} guidance, {args.scenario} seed '
             f'{args.seed}: target spin {chosen.omega_trg_deg:+.2f} deg/s, base offset '
             f'{np.round(chosen.base_offset, 3).tolist()} m, joints q_m0 + {joints} deg, grasp '
             f'point {np.round(chosen.grasp_point, 3).tolist()} m{failures(chosen)}',
@@ -133,10 +135,13 @@ def _describe(args: argparse.Namespace, chosen) -> tuple[str, str]:
 
 def episode(args: argparse.Namespace) -> int:
     """Run the episode in process; exit 0 on success, 1 on failure."""
+    if is_capture(args.scenario):
+        return capture_episode(args)
     chosen = scenario(args)
-    line, title = _describe(args, chosen)
+    guidance = args.guidance or 'classical'
+    line, title = _describe(args, chosen, guidance)
     print(line)
-    setup = guided_setup(chosen, args.guidance)
+    setup = guided_setup(chosen, guidance)
     start = time.perf_counter()
     result = run_episode(setup, build_guidance(setup.guidance))
     wall = time.perf_counter() - start
@@ -160,8 +165,12 @@ def episode(args: argparse.Namespace) -> int:
 def launch(args: argparse.Namespace) -> int:
     """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
     failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
+    if is_capture(args.scenario):
+        raise ValueError(f'scenario: {args.scenario}: the capture task (paper 003) runs in '
+                         f'process only, it has no ROS graph yet (spacegnc episode '
+                         f'{args.scenario}, spacegnc mc capture_...)')
     chosen = scenario(args)
-    setup = guided_setup(chosen, args.guidance)
+    setup = guided_setup(chosen, args.guidance or 'classical')
     out = Path(args.out)
     if args.write_only:
         print(f'episode file: {write_episode_file(setup, out)}')

@@ -33,8 +33,9 @@ def _launch(args: argparse.Namespace) -> int:
 def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str) -> None:
     parser.add_argument('scenario', nargs='?', default='motion_sync',
                         help='motion_sync (randomised, paper 000), post_grasp (paper 001, '
-                        'case 1), a scenario YAML file of either, or (launch only) docking '
-                        '(paper 004, episode of --seed S)')
+                        'case 1), a scenario YAML file of either, (episode only) capture or a '
+                        'capture_* campaign (paper 003, its first run), or (launch only) '
+                        'docking (paper 004, episode of --seed S)')
     parser.add_argument('--seed', type=int, default=0,
                         help='seed of the randomised initial conditions (motion_sync, '
                         'post_grasp)')
@@ -45,16 +46,17 @@ def _scenario_arguments(parser: argparse.ArgumentParser, out: str, out_help: str
     parser.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
                         help="fix a scenario field (dotted, YAML value), e.g. a joint failure "
                         "--set 'locks=[{joint: 5, time: 120}]'")
-    parser.add_argument('--guidance', default='classical',
+    parser.add_argument('--guidance',
                         help="classical, classical_aware (told the joints' health), ppo or a "
-                        'policy file (default: classical)')
+                        'policy file (default: classical); capture: resolved_rate or direct, '
+                        "either with +filter (default: the campaign's)")
     parser.add_argument('--out', default=out, help=out_help)
 
 
 def register_episode(commands: argparse._SubParsersAction) -> None:
     """Add ``episode`` to the ``spacegnc`` subcommands."""
     episode = commands.add_parser(
-        'episode', help='one in-process episode (motion synchronisation or post-grasp)')
+        'episode', help='one in-process episode (motion synchronisation, post-grasp or capture)')
     _scenario_arguments(episode, 'results/episode', 'folder for ee_errors.png and .csv')
     episode.set_defaults(handler=_episode)
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 from episode_loop.core.run import EpisodeResult
+from episode_loop.tasks.capture_episode import CaptureResult
 from scipy.stats import gaussian_kde
 from spacegnc_util.plotting import pyplot as plt
 
@@ -32,6 +33,31 @@ def plot_ee_errors(result: EpisodeResult, path: Path, threshold_m: float,
     axes[0].legend(loc='upper right')
     axes[-1].set_xlabel('time [s]')
     status = 'success' if verdict.success else f'failure ({verdict.cause})'
+    fig.suptitle(f'{title}  {status}'.strip())
+    return _save(fig, path)
+
+
+def plot_capture(result: CaptureResult, path: Path, capture_radius: float,
+                 title: str = '') -> Path:
+    """Write a PNG of a capture episode (paper 003): the ee's distance to the grasp point and
+    the smallest clearance of any monitored pair against time, with the capture radius and
+    contact (0) marked."""
+    fig, (reach, clear) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    reach.plot(result.t, result.ee_distance * 100, lw=1.2)
+    reach.axhline(capture_radius * 100, color='tab:green', ls='--', lw=1, label='capture radius')
+    reach.set_ylabel('ee to grasp point [cm]')
+    clear.plot(result.t, result.clearance * 100, lw=1.2)
+    clear.axhline(0.0, color='tab:red', ls='--', lw=1, label='contact')
+    clear.set_ylabel('smallest clearance [cm]')
+    clear.set_xlabel('time [s]')
+    for ax in (reach, clear):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc='upper right')
+    if result.captured:
+        for ax in (reach, clear):
+            ax.axvline(result.capture_time, color='tab:green', lw=1)
+    status = ('captured' if result.captured else 'not captured') + (
+        ', contact' if result.collided else ', no contact')
     fig.suptitle(f'{title}  {status}'.strip())
     return _save(fig, path)
 
