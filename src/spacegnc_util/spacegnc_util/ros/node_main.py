@@ -92,6 +92,12 @@ def run(factory: Callable[[], Node], name: str, args: list[str] | None = None) -
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except TypeError as exc:
+        # A SIGINT that lands inside rclpy's C++ deserialiser (building the message's Python
+        # object) comes out as pybind11's "Unable to convert function return value", caused by
+        # the KeyboardInterrupt (the fault matrix: guidance stopped by the launcher).
+        if not isinstance(exc.__cause__, KeyboardInterrupt):
+            raise
     except RCLError:
         # SIGINT shuts the context down while a callback may still publish on it ("context is
         # invalid"): that is the end asked for, not a failure; any other RCLError is one.
