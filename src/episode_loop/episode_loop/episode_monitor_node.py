@@ -102,7 +102,7 @@ class EpisodeMonitorNode(GraphNode):
         self._status = T.publisher(self, T.STATUS)
         self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
         self._watched: tuple[str, ...] = tuple(params['watch_nodes'])
-        self._held: set[str] = set()                # watched nodes whose liveliness was held
+        self._held: set[str] = set()                # watched nodes seen alive (or announced)
         self._appeared: dict[str, float] = {}       # unheld node -> monotonic s it came
         self._heard: float | None = None            # monotonic s of the last input
         self._silence_timeout = params['silence_timeout']
@@ -113,8 +113,8 @@ class EpisodeMonitorNode(GraphNode):
                            lambda ns: self._verdict is None and ns % self._sample_ns == 0,
                            self._on_health)
         for name in self._watched:
-            T.subscription(
-                self, T.alive(name), lambda _msg: None,
+            T.subscription(      # its announcement (one message as it matches) holds it too
+                self, T.alive(name), lambda _msg, name=name: self._held.add(name),
                 event_callbacks=SubscriptionEventCallbacks(
                     liveliness=lambda info, name=name: self._on_liveliness(name, info),
                     use_default_callbacks=False))
