@@ -114,7 +114,7 @@ class EpisodeMonitorNode(GraphNode):
                            self._on_health)
         for name in self._watched:
             T.subscription(      # its announcement (one message as it matches) holds it too
-                self, T.alive(name), lambda _msg, name=name: self._held.add(name),
+                self, T.alive(name), lambda _msg, name=name: self._saw_alive(name, 'announced'),
                 event_callbacks=SubscriptionEventCallbacks(
                     liveliness=lambda info, name=name: self._on_liveliness(name, info),
                     use_default_callbacks=False))
@@ -173,10 +173,17 @@ class EpisodeMonitorNode(GraphNode):
     def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
         """A watched node whose liveliness lapses (its process died) ends the episode."""
         if info.alive_count > 0:
-            self._held.add(name)
+            self._saw_alive(name, 'liveliness')
         if self._verdict is None and info.alive_count == 0 and info.alive_count_change < 0:
             self.get_logger().error(f'lost node {name}')
             self._finish(False, cause=f'lost_node:{name}')
+
+    def _saw_alive(self, name: str, how: str) -> None:
+        """Hold ``name``'s liveliness; log the first sign (one line a node: which sign came
+        first tells a lost liveliness event from a node that never announced itself)."""
+        if name not in self._held:
+            self._held.add(name)
+            self.get_logger().info(f'{name} alive ({how})')
 
     def _on_watch_timer(self) -> None:
         """Name a watched node lost that died before its liveliness was held, by the graph's

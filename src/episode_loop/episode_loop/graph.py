@@ -599,8 +599,8 @@ class EpisodeGraph:
                 # The monitor notices a lost node within its liveliness lease (5 s), or, one
                 # killed before that was held, after 10 s of a lockstep graph's silence (twice
                 # its silence_timeout): give its verdict, which names the node, time to reach
-                # the disk.
-                settle = time.monotonic() + (0.0 if name in self.judges else 12.0)
+                # the disk (20 s: at load average 11 one verdict took over 12 s).
+                settle = time.monotonic() + (0.0 if name in self.judges else 20.0)
                 while time.monotonic() < settle and not result_file.is_file():
                     time.sleep(0.05)
                 return f'node {name} exited with code {process.returncode}'
