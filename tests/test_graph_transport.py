@@ -59,6 +59,8 @@ def test_every_node_talks_udp_on_loopback_only(tmp_path, monkeypatch):
     runner.join()
     assert outcome[0].result is not None, (outcome[0].cause, outcome[0].logs)
     assert len(seen) == 7, seen
+    for name, log in outcome[0].logs.items():        # Fast DDS took every element of it
+        assert 'XMLPARSER' not in log and 'XMLPROFILEPARSER' not in log, (name, log)
     for name, (addresses, segments) in seen.items():
         assert addresses == {'127.0.0.1'}, (name, addresses)
         assert not segments, (name, segments)

@@ -66,7 +66,12 @@ within ``healthy_check_timeout_ms`` (1 s) and creates it anew, which leaves a li
 every domain on the host) listener on the old one. UDP keeps no such state: the kernel queues
 what a starved node has not read yet, and reliable QoS resends what a full queue dropped.
 Bound to 127.0.0.1 the nodes are also unreachable from the network (rmw's ``LOCALHOST`` binds
-0.0.0.0). Another range (``SUBNET``: docker compose, rviz on another host) is left as it is.
+0.0.0.0). Every reliable writer sends a heartbeat every 0.1 s (Fast DDS's default: 3 s): a
+datagram the kernel dropped from a starved reader's full socket is found missing by the gap the
+next one leaves, but the *last* ones of an episode have no next one, only the heartbeat; with
+3 s the launcher had stopped the recorder before they came again (a bag without target_sim's
+last 0.6 s, under load average 11). Another range (``SUBNET``: docker compose, rviz on another
+host) is left as it is.
 """
 
 from __future__ import annotations
@@ -133,6 +138,11 @@ LOOPBACK_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
       <useBuiltinTransports>false</useBuiltinTransports>
     </rtps>
   </participant>
+  <data_writer profile_name="spacegnc_writer" is_default_profile="true">
+    <times>
+      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+    </times>
+  </data_writer>
 </profiles>
 """
 #: Where a graph writes :data:`LOOPBACK_PROFILE`, in its ``run_dir``.
@@ -620,7 +630,8 @@ class EpisodeGraph:
         """SIGINT every process group, SIGKILL what is left after ``grace`` seconds.
 
         A recorder is given time to drain what is still queued for it: it is idle (under 5 % of
-        a core for 0.5 s) once it has written everything the episode published. After the
+        a core for 1 s, ten writers' heartbeats: what a full socket dropped comes again within
+        that) once it has written everything the episode published. After the
         verdict (``drain_first``) the graph is quiet and the recorder drains before the rest
         stop; after a lost node or a timeout the rest may go on publishing (a plant in its safe
         hold steps on), so they are stopped first, and the recorder drains what they sent.
@@ -642,7 +653,7 @@ class EpisodeGraph:
                 for name in self._processes if (self.run_dir / f'{name}.log').is_file()}
 
 
-def wait_idle(pid: int, timeout: float, window: float = 0.5, share: float = 0.05) -> None:
+def wait_idle(pid: int, timeout: float, window: float = 1.0, share: float = 0.05) -> None:
     """Until process ``pid`` is busy less than ``share`` of ``window`` seconds.
 
     Busy is running *or waiting for a core*: on a loaded machine a recorder with messages still
