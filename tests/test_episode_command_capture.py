@@ -2,6 +2,7 @@
 campaign's run, its figure and series, and its bad input (exit 2 naming the field)."""
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -52,3 +53,9 @@ def test_bad_input_exits_2_naming_the_field(tmp_path, capsys, arguments, field):
 def test_a_capture_graph_is_refused_with_exit_2(tmp_path, capsys):
     assert main(['launch', 'capture', '--out', str(tmp_path / 'out')]) == 2
     assert 'in process only' in capsys.readouterr().err
+
+
+def test_a_capture_campaign_file_is_told_by_its_system(tmp_path, capsys):
+    case = Path(__file__).parents[1] / 'src/monte_carlo/scenarios/capture_cooperative_flying.yaml'
+    assert main(['episode', str(case), '--out', str(tmp_path)]) == 0
+    assert 'capture (capture_cooperative_flying)' in capsys.readouterr().out

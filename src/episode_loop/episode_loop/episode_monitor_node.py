@@ -19,8 +19,8 @@ liveliness was never held is lost. Twice, so that a node whose liveliness was he
 (within the 5 s lease) and is the one named. A healthy graph is never silent, so neither rule
 can end one; a realtime plant goes on publishing in its safe hold, so there only the launcher
 names a node killed that early. (Liveliness alone, a publisher on the graph for 8 s that never
-asserted it, was tried: in 1 of 45 fault trials the monitor had not held a live recorder's
-liveliness 8 s after its publisher came, and named it instead of the node killed.)
+asserted it, was tried: in 3 of 56 fault trials the monitor had not yet seen a live node alive
+8 s after its publisher came, and named it instead of the node killed.)
 """
 
 from __future__ import annotations

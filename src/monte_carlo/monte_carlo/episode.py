@@ -28,8 +28,9 @@ from episode_loop.tasks.motion_sync import MotionSyncScenario, episode_setup, sa
 from spacegnc_util.core.dataclass_io import from_dict, load_yaml, read_yaml, to_dict
 
 from .campaign_command import assignment
+from .capture_system import SYSTEM as CAPTURE
 from .core.scenario_file import merge
-from .episode_capture import capture_episode, is_capture
+from .episode_capture import capture_episode, is_capture_name
 from .figures import plot_ee_errors
 from .motion_sync_system import check_duration, guidance_setup
 
@@ -37,15 +38,25 @@ from .motion_sync_system import check_duration, guidance_setup
 Scenario = MotionSyncScenario | post_grasp.PostGraspScenario
 
 
-def _post_grasp_file(path: str) -> bool:
-    """A scenario file of the post-grasp task: it names a key only that task has."""
-    data = read_yaml(path, 'scenario')
-    return isinstance(data, dict) and bool(set(data) & POST_GRASP_ONLY)
-
-
 #: Keys of a post-grasp scenario that a motion-synchronisation one lacks.
 POST_GRASP_ONLY = (set(post_grasp.PostGraspScenario.__dataclass_fields__)
                    - set(MotionSyncScenario.__dataclass_fields__))
+
+
+def task_of(name: str) -> str:
+    """``motion_sync``, ``post_grasp`` or ``capture``: a shipped name (``capture`` and the
+    ``capture_*`` campaigns), or a file by what it holds (a capture campaign's ``system``, a key
+    only post-grasp has), read once here."""
+    if name in ('motion_sync', 'post_grasp'):
+        return name
+    if is_capture_name(name):
+        return 'capture'
+    data = read_yaml(name, 'scenario')
+    if not isinstance(data, dict):
+        return 'motion_sync'                 # its loader names what is wrong
+    if data.get('system') == CAPTURE.name:
+        return 'capture'
+    return 'post_grasp' if set(data) & POST_GRASP_ONLY else 'motion_sync'
 
 
 def post_grasp_scenario(args: argparse.Namespace) -> post_grasp.PostGraspScenario:
@@ -62,15 +73,14 @@ def post_grasp_scenario(args: argparse.Namespace) -> post_grasp.PostGraspScenari
     return with_sets(chosen, args)
 
 
-def scenario(args: argparse.Namespace) -> Scenario:
-    """The shipped randomised scenario drawn from ``--seed``, or a scenario file."""
+def scenario(args: argparse.Namespace, task: str) -> Scenario:
+    """The shipped randomised scenario of ``task`` drawn from ``--seed``, or a scenario file."""
     omega = args.omega_deg
     if args.seed < 0:
         raise ValueError(f'seed: must be an integer >= 0, got {args.seed}')
     if args.duration is not None:
         check_duration(args.duration)
-    if args.scenario == 'post_grasp' or (args.scenario != 'motion_sync'
-                                         and _post_grasp_file(args.scenario)):
+    if task == 'post_grasp':
         return post_grasp_scenario(args)
     if args.scenario == 'motion_sync':
         drawn = sample_scenario(np.random.default_rng(args.seed))
@@ -135,9 +145,10 @@ def _describe(args: argparse.Namespace, chosen, guidance: str) -> tuple[str, str
 
 def episode(args: argparse.Namespace) -> int:
     """Run the episode in process; exit 0 on success, 1 on failure."""
-    if is_capture(args.scenario):
+    task = task_of(args.scenario)
+    if task == 'capture':
         return capture_episode(args)
-    chosen = scenario(args)
+    chosen = scenario(args, task)
     guidance = args.guidance or 'classical'
     line, title = _describe(args, chosen, guidance)
     print(line)
@@ -165,11 +176,12 @@ def episode(args: argparse.Namespace) -> int:
 def launch(args: argparse.Namespace) -> int:
     """Run the episode as the ROS graph (or only write its file); exit 0 on success, 1 on a
     failed verdict, 3 when a node died (named: :attr:`~episode_loop.graph.GraphResult.lost`)."""
-    if is_capture(args.scenario):
+    task = task_of(args.scenario)
+    if task == 'capture':
         raise ValueError(f'scenario: {args.scenario}: the capture task (paper 003) runs in '
                          f'process only, it has no ROS graph yet (spacegnc episode '
                          f'{args.scenario}, spacegnc mc capture_...)')
-    chosen = scenario(args)
+    chosen = scenario(args, task)
     setup = guided_setup(chosen, args.guidance or 'classical')
     out = Path(args.out)
     if args.write_only:

@@ -1,9 +1,10 @@
 """``spacegnc episode capture...``: one capture episode (paper 003) in process.
 
 The scenario is a capture campaign's (a shipped ``capture_*`` name, ``capture`` for
-``capture_cooperative_floating``, or a scenario file of system ``capture``): its first run under
-``--seed`` as the campaign seed, so the deterministic Table 5 cases are the same episode for every
-seed and a ``_random`` one draws a new episode per seed. ``--set`` fixes a field of the case
+``capture_cooperative_floating``, or a scenario file of system ``capture``, as
+``episode.task_of`` tells them): its first run under ``--seed`` as the campaign seed, so the
+deterministic Table 5 cases are the same episode for every seed and a ``_random`` one draws a new
+episode per seed. ``--set`` fixes a field of the case
 (``--set base_mode=free_flying``), ``--guidance`` replaces the file's (``resolved_rate``,
 ``direct``, either with ``+filter``). Writes ``capture.png`` (the ee's distance to the grasp point
 and the smallest clearance against time) and ``capture.csv``; prints the verdict the campaign
@@ -19,11 +20,10 @@ from pathlib import Path
 
 from episode_loop.tasks.capture import CaptureScenario, reachable
 from episode_loop.tasks.capture_episode import CaptureResult, run_capture
-from spacegnc_util.core.dataclass_io import read_yaml
 
 from .campaign import load_campaign
 from .campaign_command import assignment
-from .capture_system import SYSTEM, build_capture_guidance, outcome, scenario_of
+from .capture_system import build_capture_guidance, outcome, scenario_of
 from .core.scenario_file import run_spec
 from .figures import plot_capture
 
@@ -32,16 +32,9 @@ from .figures import plot_capture
 DEFAULT_CASE = 'capture_cooperative_floating'
 
 
-def is_capture(name: str) -> bool:
-    """A capture scenario: ``capture``, a shipped ``capture_*`` name or a file of that system."""
-    if name == 'capture' or (name.startswith('capture_') and not name.endswith(('.yaml', '.yml'))):
-        return True
-    return name.endswith(('.yaml', '.yml')) and _campaign_system(name) == SYSTEM.name
-
-
-def _campaign_system(path: str) -> str:
-    data = read_yaml(path, 'scenario')
-    return data.get('system', '') if isinstance(data, dict) else ''
+def is_capture_name(name: str) -> bool:
+    """``capture`` or a shipped ``capture_*`` campaign's name (not a file)."""
+    return name == 'capture' or (name.startswith('capture_') and not Path(name).suffix)
 
 
 def capture_scenario(args: argparse.Namespace) -> tuple[CaptureScenario, str, str]:

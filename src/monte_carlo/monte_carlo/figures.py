@@ -42,20 +42,19 @@ def plot_capture(result: CaptureResult, path: Path, capture_radius: float,
     """Write a PNG of a capture episode (paper 003): the ee's distance to the grasp point and
     the smallest clearance of any monitored pair against time, with the capture radius and
     contact (0) marked."""
-    fig, (reach, clear) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    reach.plot(result.t, result.ee_distance * 100, lw=1.2)
-    reach.axhline(capture_radius * 100, color='tab:green', ls='--', lw=1, label='capture radius')
-    reach.set_ylabel('ee to grasp point [cm]')
-    clear.plot(result.t, result.clearance * 100, lw=1.2)
-    clear.axhline(0.0, color='tab:red', ls='--', lw=1, label='contact')
-    clear.set_ylabel('smallest clearance [cm]')
-    clear.set_xlabel('time [s]')
-    for ax in (reach, clear):
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    series = ((result.ee_distance, capture_radius, 'tab:green', 'capture radius',
+               'ee to grasp point [cm]'),
+              (result.clearance, 0.0, 'tab:red', 'contact', 'smallest clearance [cm]'))
+    for ax, (values, line, color, label, ylabel) in zip(axes, series, strict=True):
+        ax.plot(result.t, values * 100, lw=1.2)
+        ax.axhline(line * 100, color=color, ls='--', lw=1, label=label)
+        if result.captured:
+            ax.axvline(result.capture_time, color='tab:green', lw=1)
+        ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend(loc='upper right')
-    if result.captured:
-        for ax in (reach, clear):
-            ax.axvline(result.capture_time, color='tab:green', lw=1)
+    axes[-1].set_xlabel('time [s]')
     status = ('captured' if result.captured else 'not captured') + (
         ', contact' if result.collided else ', no contact')
     fig.suptitle(f'{title}  {status}'.strip())
