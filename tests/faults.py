@@ -21,8 +21,9 @@ reaches a chosen tick, and checks, in :func:`check`:
   unlocked ones are counted in ``ports_left``, not a failure;
 - the bag reads: closed, or (the recorder killed) every finished chunk.
 
-Kill ticks are drawn in 0.5-3.5 s and the episode lasts 24 s, so that the monitor's liveliness
-lease (5 s) lapses well before the end: a lost node ends it at once, as its verdict.
+Kill ticks are drawn in 0.5-3.5 s and the episode lasts 24 s, so that the monitor's
+``alive_timeout`` (5 s) runs out well before the end: a lost node ends it at once, as its
+verdict.
 """
 
 from __future__ import annotations

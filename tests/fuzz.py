@@ -401,9 +401,9 @@ class Subscriber:
         dropped unread).
     :param gated: a trust gate refuses every message of this client, before parsing
         (``untrusted``), those ``claims`` says are the trusted node's (all by default).
-    :param lossy: a best-effort, depth-1 reader (rclpy's /clock time source): it may never
-        see a message, so its counts are at most the ones sent.
-    :param reads: False where the node takes the message and reads nothing of it (liveliness).
+    :param lossy: a depth-1 reader (rclpy's best-effort /clock time source, the monitor's
+        ``alive`` topics): a message may be replaced before it is seen, so its counts are at
+        most the ones sent.
     """
 
     node: str
@@ -412,12 +412,9 @@ class Subscriber:
     gated: bool = False
     claims: Callable[[Any], bool] | None = None
     lossy: bool = False
-    reads: bool = True
 
     def expect(self, fuzzed: Fuzzed, ns: int, cls: str) -> str | None:
         """The kind this node counts the message as; None: not a rejection."""
-        if not self.reads:
-            return None
         if self.gated:
             return 'untrusted' if self.claims is None or self.claims(fuzzed.msg) else None
         if self.lossy:
@@ -502,7 +499,8 @@ def motion_plan(setup: EpisodeSetup, names: Sequence[str]) -> Plan:
         FuzzTopic(T.CLOCK, clock, (Subscriber('target_sim', gated=True),
                                    *(Subscriber(node, lossy=True) for node in sim_time_nodes())),
                   stamped=False),
-        *(FuzzTopic(T.alive(node), empty, (Subscriber('episode_monitor', reads=False),),
+        *(FuzzTopic(T.alive(node), empty,
+                    (Subscriber('episode_monitor', gated=True, lossy=True),),
                     stamped=False) for node in watched_nodes()),
     )
     nodes = tuple(node.node_name for node in EPISODE_GRAPH if not node.recording)
@@ -603,7 +601,7 @@ class Report:
                 kinds = _by_kind(self._keys(node, self.observed.get(node, {}), lossy))
                 wanted = _by_kind(self._keys(node, self.expected.get(node, {}), lossy))
                 parts += [f'{kind} {kinds.get(kind, 0)}/{wanted.get(kind, 0)}'
-                          + (' (lossy /clock)' if lossy else '')
+                          + (' (lossy)' if lossy else '')
                           for kind in sorted(set(kinds) | set(wanted))]
             yield f'    {node}: {", ".join(parts) or "none"}'
         yield '  nodes (log lines, RSS MiB, peak MiB: before -> halfway through -> after):'
@@ -651,7 +649,7 @@ class GraphFuzzer(GraphClient):
     def matched(self) -> bool:
         """Every reader of every fuzzed topic has matched this client's publisher."""
         return all(self.publishers[t.topic.name].get_subscription_count()
-                   >= len({s.node for s in t.subscribers if not s.lossy})
+                   >= len({s.node for s in t.subscribers})
                    for t in self.plan.topics)
 
     def prepare(self, fuzz_topic: FuzzTopic, stamps: Stamps) -> Any:
@@ -846,8 +844,6 @@ def fuzz_graph(graph: EpisodeGraph, plan: Plan, *, seed: int, per_topic: int,
         over = run.ended()            # by a verdict: its nodes were stopped, none died
         fuzzer.check_counts()
         check_processes(report, alive=not over.startswith('verdict'))
-        # The client stays on the graph to the end: its liveliness publishers going away
-        # mid-episode would read as a node lost to the monitor.
         outcome = run.join(timeout=time_limit + 120.0)
     finally:
         fuzzer.close()

@@ -6,7 +6,10 @@
     # nodes whose disappearance from the graph ends the episode as a failure (one that never came,
     # the recorder of a run that records nothing, is never lost)
     watch_nodes: [plant_sim, target_sim, nav_noise, guidance, ctc_controller, state_publisher, recorder]
-    # wall seconds without any input, after the first, that stand for a lost plant_sim when its
-    # liveliness was never held (twice that: for any watched node on the graph whose liveliness
-    # was never held)
+    # wall seconds without a message on a watched node's episode/alive topic, once one came, that
+    # end the episode as lost_node:<name> (each node writes one a second)
+    alive_timeout: 5.0
+    # wall seconds without any input, after the first, that stand for a lost plant_sim never
+    # heard from on its alive topic (twice that: for any watched node on the graph never heard
+    # from)
     silence_timeout: 5.0

@@ -8,19 +8,25 @@ writes to ``result_file``. It also listens to ``servicer/joint_health`` at its s
 (paper 002): the status and the result name each failed joint with the first sample it was
 reported locked (``failures``: ``5@120.00``), as a telemetry ground station would.
 
-A watched node that dies ends the episode, ``lost_node:<name>``: its liveliness lapses. A node
-killed before its liveliness was held here has none to lapse (found by the fault matrix under
-load: ``plant_sim`` killed at 0.7 s, ``ctc_controller`` at 0.9 s); silence stands in, as a
-lockstep graph stops when any of its nodes does. No input for ``silence_timeout`` wall seconds
-after the first, the plant's liveliness never held, is a lost plant (the source of every state
-judged here); no input for twice that, a node on the graph through that whole silence (its
-liveliness publisher there: it outlives a killed node by the participant lease, 20 s) whose
-liveliness was never held is lost. Twice, so that a node whose liveliness was held lapses first
-(within the 5 s lease) and is the one named. A healthy graph is never silent, so neither rule
-can end one; a realtime plant goes on publishing in its safe hold, so there only the launcher
-names a node killed that early. (Liveliness alone, a publisher on the graph for 8 s that never
-asserted it, was tried: in 3 of 56 fault trials the monitor had not yet seen a live node alive
-8 s after its publisher came, and named it instead of the node killed.)
+A watched node that dies ends the episode, ``lost_node:<name>``: every node writes
+``episode/alive/<name>`` each second (``node_main.announce_alive``), and a node whose messages
+stop for ``alive_timeout`` wall seconds is lost (only the node's own count: another publisher
+on its topic is refused, ``untrusted``). DDS's own liveliness (a lease, its lapse an
+event) did this first; in 5 of 160 lockstep kills of the fault matrix no lapse came. The watch
+timer judges only when it fires on time: after the monitor itself was starved, the messages
+queued behind it are read first.
+
+A node killed before its first message reached the monitor (under load: ``plant_sim`` killed at
+0.7 s, ``ctc_controller`` at 0.9 s) has none to stop; silence stands in, as a lockstep graph
+stops when any of its nodes does. No input for ``silence_timeout`` wall seconds after the first,
+the plant never heard from, is a lost plant (the source of every state judged here); no input
+for twice that, a node on the graph through that whole silence (its publisher there: it outlives
+a killed node by the participant lease, 20 s) never heard from is lost. Twice, so that a node
+that was heard from is named first, by its own timeout. A healthy graph is never silent, so
+neither rule can end one; a realtime plant goes on publishing in its safe hold, so there only
+the launcher names a node killed that early. (Judging a publisher on the graph for 8 s whose
+DDS liveliness was never asserted was tried: in 3 of 56 fault trials the monitor had not yet
+seen a live node alive 8 s after its publisher came, and named it instead of the node killed.)
 """
 
 from __future__ import annotations
@@ -36,7 +42,6 @@ import numpy as np
 import pinocchio as pin
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
-from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import (
@@ -53,6 +58,7 @@ from spacegnc_util.ros.node_main import run
 from spacegnc_util.ros.params import Param, declare
 from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from spacegnc_util.ros.stamp_join import StampJoin
+from spacegnc_util.ros.trusted import TrustedInputs
 
 from .core.episode_setup import MonitorSetup
 from .core.verdict import Verdict, evaluate
@@ -65,9 +71,12 @@ PARAMS = (
                           'state_publisher', 'recorder'],
           'nodes whose disappearance from the graph ends the episode as a failure (one that '
           'never came, the recorder of a run that records nothing, is never lost)'),
+    Param('alive_timeout', 5.0, "wall seconds without a message on a watched node's "
+          'episode/alive topic, once one came, that end the episode as lost_node:<name> (each '
+          'node writes one a second)', 0.1, 3600.0),
     Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
-          'stand for a lost plant_sim when its liveliness was never held (twice that: for any '
-          'watched node on the graph whose liveliness was never held)', 0.1, 3600.0),
+          'stand for a lost plant_sim never heard from on its alive topic (twice that: for any '
+          'watched node on the graph never heard from)', 0.1, 3600.0),
 )
 
 #: The node whose silence the monitor judges: it publishes every true state.
@@ -102,22 +111,22 @@ class EpisodeMonitorNode(GraphNode):
         self._status = T.publisher(self, T.STATUS)
         self._failures: dict[int, float] = {}      # joint -> first sample reported locked, s
         self._watched: tuple[str, ...] = tuple(params['watch_nodes'])
-        self._held: set[str] = set()                # watched nodes seen alive (or announced)
-        self._appeared: dict[str, float] = {}       # unheld node -> monotonic s it came
+        self._beats: dict[str, float] = {}          # node -> monotonic s of its last alive
+        self._appeared: dict[str, float] = {}       # unheard node -> monotonic s it came
         self._heard: float | None = None            # monotonic s of the last input
+        self._alive_timeout = params['alive_timeout']
         self._silence_timeout = params['silence_timeout']
+        self._watch_period = min(0.5, self._alive_timeout / 4, self._silence_timeout / 4)
+        self._last_watch = time.monotonic()
         if self._watched:
-            self.create_timer(min(0.5, self._silence_timeout / 4), self._on_watch_timer,
+            self.create_timer(self._watch_period, self._on_watch_timer,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         subscribe_by_stamp(self, T.JOINT_HEALTH,
                            lambda ns: self._verdict is None and ns % self._sample_ns == 0,
                            self._on_health)
+        trusted = TrustedInputs(self, self._rejections)     # its own messages only
         for name in self._watched:
-            T.subscription(      # its announcement (one message as it matches) holds it too
-                self, T.alive(name), lambda _msg, name=name: self._saw_alive(name, 'announced'),
-                event_callbacks=SubscriptionEventCallbacks(
-                    liveliness=lambda info, name=name: self._on_liveliness(name, info),
-                    use_default_callbacks=False))
+            trusted.subscription(T.alive(name), lambda _msg, name=name: self._on_alive(name))
         for key, topic, parse in (
                 ('ee', T.EE_POSE, lambda m, name: se3_from_pose(m.pose, name)),
                 ('base', T.BASE_ODOM, lambda m, name: odometry_arrays(m, name)[0]),
@@ -170,45 +179,44 @@ class EpisodeMonitorNode(GraphNode):
         return ' '.join(f'{joint}@{t:.2f}' for joint, t in
                         sorted(self._failures.items(), key=lambda item: item[1]))
 
-    def _on_liveliness(self, name: str, info: QoSLivelinessChangedInfo) -> None:
-        """A watched node whose liveliness lapses (its process died) ends the episode."""
-        if info.alive_count > 0:
-            self._saw_alive(name, 'liveliness')
-        if self._verdict is None and info.alive_count == 0 and info.alive_count_change < 0:
-            self.get_logger().error(f'lost node {name}')
-            self._finish(False, cause=f'lost_node:{name}')
-
-    def _saw_alive(self, name: str, how: str) -> None:
-        """Hold ``name``'s liveliness; log the first sign (one line a node: which sign came
-        first tells a lost liveliness event from a node that never announced itself)."""
-        if name not in self._held:
-            self._held.add(name)
-            self.get_logger().info(f'{name} alive ({how})')
+    def _on_alive(self, name: str) -> None:
+        """Time ``name``'s message; log the first (one line a node: a fault trial shows whether
+        the victim was ever heard from)."""
+        if name not in self._beats:
+            self.get_logger().info(f'{name} alive')
+        self._beats[name] = time.monotonic()
 
     def _on_watch_timer(self) -> None:
-        """Name a watched node lost that died before its liveliness was held, by the graph's
-        silence (the module's two rules)."""
-        if self._verdict is not None:
-            return
+        """Name a watched node lost whose alive messages stopped, or that died before its first
+        one came, by the graph's silence (the module's rules)."""
         now = time.monotonic()
-        for name in self._watched:          # when each unheld node came on the graph
-            if name not in self._held and self.count_publishers(T.alive(name).name):
+        late, self._last_watch = now - self._last_watch > 2 * self._watch_period, now
+        if self._verdict is not None or late:
+            return
+        stopped = sorted((beat, name) for name, beat in self._beats.items()
+                         if now - beat > self._alive_timeout)
+        if stopped:
+            self._lost(stopped[0][1], f'no alive message for {self._alive_timeout:g} s')
+            return
+        for name in self._watched:          # when each unheard node came on the graph
+            if name not in self._beats and self.count_publishers(T.alive(name).name):
                 self._appeared.setdefault(name, now)
         if self._heard is None:
             return
         silent, long = now - self._heard, 2 * self._silence_timeout
-        if PLANT in self._watched and PLANT not in self._held and silent > self._silence_timeout:
-            self._lost_unheld(PLANT, f'no input for {self._silence_timeout:g} s')
+        if PLANT in self._watched and PLANT not in self._beats and silent > self._silence_timeout:
+            self._lost(PLANT, f'no input for {self._silence_timeout:g} s, never heard from')
             return
         # On the graph through the whole silence: not a node still starting (the guidance
         # imports torch for seconds while a lockstep graph waits for it).
         lost = [name for name, came in self._appeared.items()
-                if name not in self._held and silent > long and now - came > long]
+                if name not in self._beats and silent > long and now - came > long]
         if lost:
-            self._lost_unheld(lost[0], f'no input for {long:g} s, the node on the graph')
+            self._lost(lost[0], f'no input for {long:g} s, the node on the graph, never heard '
+                       'from')
 
-    def _lost_unheld(self, name: str, why: str) -> None:
-        self.get_logger().error(f'lost node {name} ({why}, its liveliness never held)')
+    def _lost(self, name: str, why: str) -> None:
+        self.get_logger().error(f'lost node {name} ({why})')
         self._finish(False, cause=f'lost_node:{name}')
 
     # --- judging, tick by tick in time order -----------------------------------------------

@@ -606,8 +606,8 @@ class EpisodeGraph:
                 # was starving this process, and its SIGXCPU (the budget) is the consequence.
                 name, process = min(dead, key=lambda d: d[1].returncode == -signal.SIGXCPU)
                 self._lost = name
-                # The monitor notices a lost node within its liveliness lease (5 s), or, one
-                # killed before that was held, after 10 s of a lockstep graph's silence (twice
+                # The monitor notices a lost node 5 s after its last alive message, or, one
+                # killed before its first came, after 10 s of a lockstep graph's silence (twice
                 # its silence_timeout): give its verdict, which names the node, time to reach
                 # the disk (20 s: at load average 11 one verdict took over 12 s).
                 settle = time.monotonic() + (0.0 if name in self.judges else 20.0)

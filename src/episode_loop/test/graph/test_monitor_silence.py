@@ -1,7 +1,8 @@
-"""The monitor names a node it never saw alive (killed before its liveliness was held): the
-plant by its silence, any watched node by a liveliness publisher on the graph that is never
-asserted. It never judges silence alone while the plant's liveliness is held (that one lapses by
-itself, naming the plant), nor a node that never came."""
+"""The monitor names a lost node by its alive messages: a node whose messages stop, after
+``alive_timeout``; one never heard from, by the graph's silence (the plant), or by a publisher on
+the graph that never writes (any watched node). It never judges silence alone while the plant is
+heard from, nor a node that never came, nor anyone after it was itself starved, and it takes a
+node's messages from that node only."""
 
 from __future__ import annotations
 
@@ -21,12 +22,12 @@ from rclpy.parameter import Parameter
 from spacegnc_util.ros import topics as T
 from spacegnc_util.ros.conversions import odometry_msg
 from spacegnc_util.ros.node_main import announce_alive
-from spacegnc_util.ros.qos import ALIVE_QOS
+from spacegnc_util.ros.qos import ALIVE_PERIOD, ALIVE_QOS
 from spacegnc_util.ros.spinning import spin_until
 
 SILENCE = 0.5
-#: Under the 3.3 s in which DDS asserts an automatic liveliness by itself.
-UNASSERTED = 1.0
+#: Over the node's ALIVE_PERIOD (1 s), so that a node that writes is never late.
+ALIVE_TIMEOUT = 2.0
 
 
 @pytest.fixture
@@ -43,59 +44,93 @@ def monitor(tmp_path, plant_alive):
     node = EpisodeMonitorNode(parameter_overrides=[
         Parameter('episode_file', value=str(episode)), Parameter('result_file', value=str(result)),
         Parameter('silence_timeout', value=SILENCE),
-        Parameter('liveliness_timeout', value=UNASSERTED)])
+        Parameter('alive_timeout', value=ALIVE_TIMEOUT)])
     plant = rclpy.create_node('plant_sim')                  # the states' publisher
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     executor.add_node(plant)
     alive = announce_alive(plant, 'plant_sim') if plant_alive else None
-    assert spin_until(executor, lambda: ('plant_sim' in node._held) == bool(alive))
+    assert spin_until(executor, lambda: ('plant_sim' in node._beats) == bool(alive))
     base = T.publisher(plant, T.BASE_ODOM)
     assert spin_until(executor, lambda: base.get_subscription_count() >= 1)
     pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
     base.publish(odometry_msg(0, 'world', 'base', pose, np.zeros(6)))    # the first input
 
-    yield node, (plant, alive), executor, result
+    yield node, plant, executor, result
     executor.shutdown()
     node.destroy_node()
     plant.destroy_node()
     rclpy.try_shutdown()
 
 
-def test_a_silent_plant_never_seen_alive_is_lost(monitor):
+def cause(result) -> str:
+    return json.loads(result.read_text())['cause']
+
+
+def test_a_silent_plant_never_heard_from_is_lost(monitor):
     _, _, executor, result = monitor
     assert spin_until(executor, result.is_file, timeout=10 * SILENCE)
-    assert json.loads(result.read_text())['cause'] == 'lost_node:plant_sim'
+    assert cause(result) == 'lost_node:plant_sim'
 
 
 @pytest.mark.parametrize('plant_alive', [True])
-def test_silence_is_no_verdict_while_the_plant_is_alive_and_its_lapse_is(monitor):
-    node, (plant, alive), executor, result = monitor
-    start = time.monotonic()
-    spin_until(executor, result.is_file, timeout=4 * SILENCE)
-    assert not result.is_file() and time.monotonic() - start > 3 * SILENCE
-    plant.destroy_publisher(alive)                  # the liveliness lapses: the node is gone
-    assert spin_until(executor, result.is_file)
-    assert json.loads(result.read_text())['cause'] == 'lost_node:plant_sim'
+def test_a_node_that_writes_is_never_lost_and_one_that_stops_is(monitor):
+    """Silence is no verdict while the plant writes every second; once its timer stops (the
+    process died, or hangs), the plant is lost after ``alive_timeout``."""
+    node, plant, executor, result = monitor
+    spin_until(executor, result.is_file, timeout=2 * ALIVE_TIMEOUT)
+    assert not result.is_file()
+    for timer in plant.timers:
+        timer.cancel()
+    stopped = time.monotonic()
+    assert spin_until(executor, result.is_file, timeout=3 * ALIVE_TIMEOUT)
+    assert time.monotonic() - stopped > ALIVE_TIMEOUT - ALIVE_PERIOD
+    assert cause(result) == 'lost_node:plant_sim'
 
 
 @pytest.mark.parametrize('plant_alive', [True])
-def test_a_node_whose_liveliness_publisher_is_never_asserted_is_lost(monitor):
-    """``ctc_controller`` killed at 0.9 s under load, before it asserted its liveliness: its
-    publisher stays on the graph (until the participant lease), its liveliness never comes."""
-    node, (plant, _), executor, result = monitor
+def test_a_node_on_the_graph_never_heard_from_is_lost(monitor):
+    """``ctc_controller`` killed at 0.9 s under load, before its first message reached the
+    monitor: its publisher stays on the graph (until the participant lease), nothing comes."""
+    node, plant, executor, result = monitor
     plant.create_publisher(T.alive('ctc_controller').type, T.alive('ctc_controller').name,
-                           ALIVE_QOS)          # never written: DDS would assert it at 3.3 s
+                           ALIVE_QOS)
     start = time.monotonic()
-    assert spin_until(executor, result.is_file, timeout=3.0)
-    assert time.monotonic() - start > UNASSERTED
-    assert json.loads(result.read_text())['cause'] == 'lost_node:ctc_controller'
+    assert spin_until(executor, result.is_file, timeout=10 * SILENCE)
+    assert time.monotonic() - start > 2 * SILENCE
+    assert cause(result) == 'lost_node:ctc_controller'
 
 
 @pytest.mark.parametrize('plant_alive', [True])
-def test_a_watched_node_that_asserts_its_liveliness_or_never_came_is_not_lost(monitor):
-    node, (plant, _), executor, result = monitor
-    announce_alive(plant, 'ctc_controller')        # as every node does when a watcher matches
-    spin_until(executor, result.is_file, timeout=3 * UNASSERTED)
+def test_a_watched_node_that_writes_or_never_came_is_not_lost(monitor):
+    node, plant, executor, result = monitor
+    controller = rclpy.create_node('ctc_controller')
+    executor.add_node(controller)
+    announce_alive(controller, 'ctc_controller')    # as every node does
+    spin_until(executor, result.is_file, timeout=2 * ALIVE_TIMEOUT)
     assert not result.is_file()                   # nor is the recorder, which never came
-    assert 'ctc_controller' in node._held and 'recorder' not in node._held
+    assert 'ctc_controller' in node._beats and 'recorder' not in node._beats
+    controller.destroy_node()
+
+
+@pytest.mark.parametrize('plant_alive', [True])
+def test_another_nodes_messages_on_an_alive_topic_are_refused_and_counted(monitor):
+    """A publisher on ``episode/alive/recorder`` that is not the recorder keeps nothing alive:
+    its messages are counted ``untrusted``, the recorder is never heard from."""
+    node, plant, executor, result = monitor
+    announce_alive(plant, 'recorder')
+    refused = T.alive('recorder').name, 'untrusted'
+    assert spin_until(executor, lambda: node.rejections.by_topic[refused] >= 2,
+                      timeout=3 * ALIVE_PERIOD + 2)
+    assert 'recorder' not in node._beats and not result.is_file()
+
+
+@pytest.mark.parametrize('plant_alive', [True])
+def test_a_starved_monitor_reads_its_queued_messages_before_it_judges(monitor):
+    """The monitor (and here the plant, on its executor) stalled for longer than
+    ``alive_timeout``: on waking its watch timer fires first, late, and judges nothing until the
+    plant's next message is read."""
+    node, plant, executor, result = monitor
+    time.sleep(ALIVE_TIMEOUT + 0.5)               # nothing spins: the monitor is starved
+    spin_until(executor, result.is_file, timeout=ALIVE_TIMEOUT)
+    assert not result.is_file()

@@ -4,9 +4,9 @@ rclpy gives every publisher and subscription a default handler for incompatible-
 incompatible-type) events: one waitable each, which the executor rebuilds, waits on and polls
 on every pass. A graph node has ten or more endpoints and passes several times a tick, so these
 idle handlers cost about a third of each callback (``benchmarks/graph_episode.py``). Here an
-endpoint gets event handlers only when its caller asks for them (the monitor's liveliness
-watch does); the QoS of the episode graph is fixed in ``qos.py``, so there is nothing for the
-default ones to warn about.
+endpoint gets event handlers only when its caller asks for them (``announce_alive``'s
+matched event does); the QoS of the episode graph is fixed in ``qos.py``, so there is nothing
+for the default ones to warn about.
 """
 
 from __future__ import annotations

@@ -26,6 +26,7 @@ from typing import Any
 
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError, RMWError
+from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -36,25 +37,31 @@ from std_msgs.msg import Empty
 from ..core.dataclass_io import error_line
 from ..core.native_stderr import native_stderr_held
 from .conversions import MessageRejected
+from .qos import ALIVE_PERIOD
 from .topics import alive, publisher
 
 
 def announce_alive(node: Node, name: str) -> Publisher:
-    """``episode/alive/<name>``, whose liveliness lets the monitor tell which node was lost.
+    """``episode/alive/<name>``: an empty message every :data:`ALIVE_PERIOD` wall seconds from
+    the node's own executor, and one to each watcher as it is matched (a first sign at once).
 
-    Its liveliness is automatic (asserted by DDS, whatever the node's executor does), but DDS
-    asserts it first only 2/3 of the lease (3.3 s) after the publisher appears: a node killed
-    before that was never alive to its watcher, so never lost. Writing asserts it at once, so
-    the publisher sends one empty message to each watcher as it is matched.
+    The application owns this liveliness, not DDS: the monitor times the messages, so a node
+    that dies, or hangs in a callback, is lost when they stop. DDS's automatic liveliness
+    (a 5 s lease, the monitor listening for its lapse) was used first; in 5 of 160 lockstep kills
+    of the fault matrix no lapse ever came, and the episode had no verdict.
     """
     box: list[Publisher] = []
 
+    def beat() -> None:
+        box[0].publish(Empty())
+
     def on_matched(info: object) -> None:
         if getattr(info, 'current_count_change', 0) > 0 and box:
-            box[0].publish(Empty())
+            beat()
 
     box.append(publisher(node, alive(name),
                          event_callbacks=PublisherEventCallbacks(matched=on_matched)))
+    node.create_timer(ALIVE_PERIOD, beat, clock=Clock(clock_type=ClockType.STEADY_TIME))
     return box[0]
 
 

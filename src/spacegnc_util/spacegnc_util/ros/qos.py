@@ -6,14 +6,7 @@ listener off the critical path (monitor, recorder) may lag: the plant never runs
 (50 ticks) ahead of the monitor, and 1000 messages a topic are 10 s of slack for the recorder.
 """
 
-from rclpy.duration import Duration
-from rclpy.qos import (
-    DurabilityPolicy,
-    HistoryPolicy,
-    LivelinessPolicy,
-    QoSProfile,
-    ReliabilityPolicy,
-)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 EPISODE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -26,12 +19,10 @@ LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL,
                          history=HistoryPolicy.KEEP_LAST, depth=1)
 
-#: Lease of a node's liveliness: a process that dies is noticed this long after.
-ALIVE_LEASE = Duration(seconds=5.0)
+#: How often each node writes ``episode/alive/<node>`` (wall seconds): the monitor names a node
+#: lost when its messages stop (its ``alive_timeout``).
+ALIVE_PERIOD = 1.0
 
-#: Of ``episode/alive/<node>``, a topic nobody publishes on: DDS asserts its liveliness for as
-#: long as the node's process runs (AUTOMATIC), so the monitor learns of a killed node within
-#: the lease, without any traffic.
+#: Of ``episode/alive/<node>``: the latest message is all that matters.
 ALIVE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                       depth=1, liveliness=LivelinessPolicy.AUTOMATIC,
-                       liveliness_lease_duration=ALIVE_LEASE)
+                       depth=1)

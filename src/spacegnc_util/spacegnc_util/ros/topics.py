@@ -94,8 +94,8 @@ STATUS = Topic('episode/status', DiagnosticArray, EPISODE_QOS, EVERY_NODE)
 
 
 def alive(node: str) -> Topic:
-    """``episode/alive/<node>``: its liveliness is the node's (one empty message goes to each
-    subscriber as it is matched, which asserts it at once: ``node_main.announce_alive``)."""
+    """``episode/alive/<node>``: the node writes an empty message on it every second, and one to
+    each subscriber as it is matched (``node_main.announce_alive``)."""
     return Topic(f'episode/alive/{node}', Empty, ALIVE_QOS, node)
 
 
