@@ -1,5 +1,6 @@
 """Figures in the style of the papers': errors against time with thresholds, and a campaign's
-histograms, success against a parameter and error envelopes (paper 001 Figs. 5 and 9)."""
+histograms, success against a parameter and error envelopes (paper 001 Figs. 5 and 9), and
+success by grasp quadrant (paper 002 Figs. 4-7)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from episode_loop.tasks.capture_episode import CaptureResult
 from scipy.stats import gaussian_kde
 from spacegnc_util.plotting import pyplot as plt
 
-from .core.statistics import Bin
+from .core.statistics import Bin, Rate
 
 
 def plot_ee_errors(result: EpisodeResult, path: Path, threshold_m: float,
@@ -58,6 +59,35 @@ def plot_capture(result: CaptureResult, path: Path, capture_radius: float,
     status = ('captured' if result.captured else 'not captured') + (
         ', contact' if result.collided else ', no contact')
     fig.suptitle(f'{title}  {status}'.strip())
+    return _save(fig, path)
+
+
+def plot_grasp_quadrants(panels: dict[str, tuple[np.ndarray, np.ndarray, list[Rate]]],
+                         path: Path, title: str = '') -> Path:
+    """Paper 002's Figs. 4-7: one panel per guidance of the grasp points on the target face
+    (``points`` (n, 2), target-frame y and z), a dot where the run succeeded and a cross where
+    it failed, and each quadrant's success (``rates``, quadrants 1 to 4)."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.4), squeeze=False)
+    reach = max(float(np.abs(points).max(initial=0.0)) for points, _, _ in panels.values())
+    edge = 1.15 * max(reach, 1e-3)
+    corners = ((1, 1), (-1, 1), (-1, -1), (1, -1))
+    for ax, (label, (points, success, rates)) in zip(axes[0], panels.items(), strict=True):
+        ax.scatter(*points[success].T, s=14, color='tab:green', label='success')
+        ax.scatter(*points[~success].T, s=18, marker='x', color='tab:red', label='failure')
+        ax.axhline(0.0, color='gray', lw=0.8)
+        ax.axvline(0.0, color='gray', lw=0.8)
+        for q, ((sy, sz), rate) in enumerate(zip(corners, rates, strict=True), start=1):
+            text = f'Q{q}: {rate.successes}/{rate.n}' if rate.n else f'Q{q}: –'
+            ax.text(sy * 0.95 * edge, sz * 0.95 * edge, text, fontsize=8,
+                    ha='right' if sy > 0 else 'left', va='top' if sz > 0 else 'bottom')
+        ax.set_xlim(-edge, edge)
+        ax.set_ylim(-edge, edge)
+        ax.set_aspect('equal')
+        ax.set_xlabel('grasp point y [m] (target frame)')
+        ax.set_ylabel('grasp point z [m]')
+        ax.set_title(label)
+    axes[0][0].legend(loc='lower left', bbox_to_anchor=(0.0, 1.08), ncol=2, fontsize=8)
+    fig.suptitle(title)
     return _save(fig, path)
 
 

@@ -32,3 +32,18 @@ def test_a_goal_is_reachable_with_joint_1_locked_and_not_with_the_elbow_locked()
     assert ok and max(errors) < 1e-6
     ok, errors = goal_reachable(MotionSyncScenario(locks=(JointLock(4),)), rng, restarts=2)
     assert not ok            # the elbow fixes the shoulder-wrist distance (measured: 0/10)
+
+
+def test_grasp_points_are_counted_by_quadrant_and_drawn(tmp_path):
+    from monte_carlo.joint_failure_table import quadrant, quadrant_table, write_figures
+    assert [quadrant(0.1, 0.2), quadrant(-0.1, 0.2), quadrant(-0.1, -0.2),
+            quadrant(0.1, -0.2)] == [1, 2, 3, 4]
+    _csv(tmp_path / 'ppo' / 'joint_5' / 'results.csv', 'run,success,grasp_y,grasp_z',
+         ['0,True,0.1,0.1', '1,False,0.2,0.1', '2,True,-0.1,0.3', '3,False,0.1,-0.2'])
+    row = next(line for line in quadrant_table(tmp_path, ['ppo', 'classical']).splitlines()
+               if line.startswith('| 5 |'))
+    assert row.split(' | ')[1:] == ['ppo', '1/2 = 50 % (9–91)', '1/1 = 100 % (21–100)', '–',
+                                    '0/1 = 0 % (0–79) |']
+    written = write_figures(tmp_path, ['ppo', 'classical'], tmp_path / 'figures')
+    assert [p.name for p in written] == ['joint_5_quadrants.png']
+    assert written[0].read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
