@@ -10,6 +10,6 @@
     # end the episode as lost_node:<name> (each node writes one a second)
     alive_timeout: 5.0
     # wall seconds without any input, after the first, that stand for a lost plant_sim never
-    # heard from on its alive topic (twice that: for any watched node on the graph never heard
-    # from)
+    # heard from on its alive topic (1.5 times that: for any watched node on the graph never
+    # heard from; keep it under the plant's effort_timeout / 1.5)
     silence_timeout: 5.0

@@ -20,13 +20,17 @@ A node killed before its first message reached the monitor (under load: ``plant_
 0.7 s, ``ctc_controller`` at 0.9 s) has none to stop; silence stands in, as a lockstep graph
 stops when any of its nodes does. No input for ``silence_timeout`` wall seconds after the first,
 the plant never heard from, is a lost plant (the source of every state judged here); no input
-for twice that, a node on the graph through that whole silence (its publisher there: it outlives
-a killed node by the participant lease, 20 s) never heard from is lost. Twice, so that a node
-that was heard from is named first, by its own timeout. A healthy graph is never silent, so
-neither rule can end one; a realtime plant goes on publishing in its safe hold, so there only
-the launcher names a node killed that early. (Judging a publisher on the graph for 8 s whose
-DDS liveliness was never asserted was tried: in 3 of 56 fault trials the monitor had not yet
-seen a live node alive 8 s after its publisher came, and named it instead of the node killed.)
+for :data:`UNHEARD_SILENCE` times that (7.5 s), a node on the graph through that whole silence
+(its publisher there: it outlives a killed node by the participant lease, 20 s) never heard from
+is lost. Longer than a heard node's ``alive_timeout`` (its last message came at most a second
+before it died), so that one is named first; shorter than the plant's ``effort_timeout``
+(10 s), whose safe hold ends the silence (the plant steps on): at twice ``silence_timeout`` the
+fault matrix had ``nav_noise`` killed at 0.58 s, never heard from, and no verdict. A healthy
+graph is never silent, so neither rule can end one; a realtime plant goes on publishing in its
+safe hold, so there only the launcher names a node killed that early. (Judging a publisher on
+the graph for 8 s whose DDS liveliness was never asserted was tried: in 3 of 56 fault trials the
+monitor had not yet seen a live node alive 8 s after its publisher came, and named it instead of
+the node killed.)
 """
 
 from __future__ import annotations
@@ -75,12 +79,15 @@ PARAMS = (
           'episode/alive topic, once one came, that end the episode as lost_node:<name> (each '
           'node writes one a second)', 0.1, 3600.0),
     Param('silence_timeout', 5.0, 'wall seconds without any input, after the first, that '
-          'stand for a lost plant_sim never heard from on its alive topic (twice that: for any '
-          'watched node on the graph never heard from)', 0.1, 3600.0),
+          'stand for a lost plant_sim never heard from on its alive topic (1.5 times that: '
+          "for any watched node on the graph never heard from; keep it under the plant's "
+          'effort_timeout / 1.5)', 0.1, 3600.0),
 )
 
 #: The node whose silence the monitor judges: it publishes every true state.
 PLANT = 'plant_sim'
+#: ``silence_timeout`` times this: the silence that names a node on the graph never heard from.
+UNHEARD_SILENCE = 1.5
 
 
 class EpisodeMonitorNode(GraphNode):
@@ -203,7 +210,7 @@ class EpisodeMonitorNode(GraphNode):
                 self._appeared.setdefault(name, now)
         if self._heard is None:
             return
-        silent, long = now - self._heard, 2 * self._silence_timeout
+        silent, long = now - self._heard, UNHEARD_SILENCE * self._silence_timeout
         if PLANT in self._watched and PLANT not in self._beats and silent > self._silence_timeout:
             self._lost(PLANT, f'no input for {self._silence_timeout:g} s, never heard from')
             return

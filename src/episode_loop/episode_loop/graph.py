@@ -607,7 +607,7 @@ class EpisodeGraph:
                 name, process = min(dead, key=lambda d: d[1].returncode == -signal.SIGXCPU)
                 self._lost = name
                 # The monitor notices a lost node 5 s after its last alive message, or, one
-                # killed before its first came, after 10 s of a lockstep graph's silence (twice
+                # killed before its first came, after 7.5 s of a lockstep graph's silence (1.5×
                 # its silence_timeout): give its verdict, which names the node, time to reach
                 # the disk (20 s: at load average 11 one verdict took over 12 s).
                 settle = time.monotonic() + (0.0 if name in self.judges else 20.0)

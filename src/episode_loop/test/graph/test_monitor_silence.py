@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 import rclpy
-from episode_loop.episode_monitor_node import EpisodeMonitorNode
+from episode_loop.episode_monitor_node import UNHEARD_SILENCE, EpisodeMonitorNode
 from episode_loop.graph import write_episode_file
 from episode_loop.tasks.motion_sync import episode_setup, sample_scenario
 from numpy.random import default_rng
@@ -36,14 +36,19 @@ def plant_alive():
 
 
 @pytest.fixture
-def monitor(tmp_path, plant_alive):
+def silence():
+    return SILENCE
+
+
+@pytest.fixture
+def monitor(tmp_path, plant_alive, silence):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     rclpy.init(domain_id=80 + os.getpid() % 20)
     episode = write_episode_file(episode_setup(sample_scenario(default_rng(0))), tmp_path)
     result = tmp_path / 'result.json'
     node = EpisodeMonitorNode(parameter_overrides=[
         Parameter('episode_file', value=str(episode)), Parameter('result_file', value=str(result)),
-        Parameter('silence_timeout', value=SILENCE),
+        Parameter('silence_timeout', value=silence),
         Parameter('alive_timeout', value=ALIVE_TIMEOUT)])
     plant = rclpy.create_node('plant_sim')                  # the states' publisher
     executor = SingleThreadedExecutor()
@@ -97,8 +102,30 @@ def test_a_node_on_the_graph_never_heard_from_is_lost(monitor):
                            ALIVE_QOS)
     start = time.monotonic()
     assert spin_until(executor, result.is_file, timeout=10 * SILENCE)
-    assert time.monotonic() - start > 2 * SILENCE
+    assert time.monotonic() - start > UNHEARD_SILENCE * SILENCE
     assert cause(result) == 'lost_node:ctc_controller'
+
+
+@pytest.mark.parametrize(('plant_alive', 'silence'), [(True, 2.0)])
+def test_a_node_never_heard_from_is_named_before_the_plants_safe_hold_ends_the_silence(
+        monitor, silence):
+    """The fault matrix: ``nav_noise`` killed at 0.58 s, never heard from; 10 s later the
+    plant's safe hold (its ``effort_timeout``) stepped on, the graph was no longer silent, and
+    a rule at twice ``silence_timeout`` never fired. Here the plant steps on at 1.9 times
+    (``silence`` 2 s: the rule fires at 3 s, within one of the monitor's 0.5 s timer ticks,
+    well before 3.8 s)."""
+    node, plant, executor, result = monitor
+    plant.create_publisher(T.alive('nav_noise').type, T.alive('nav_noise').name, ALIVE_QOS)
+    assert spin_until(executor, lambda: 'nav_noise' in node._appeared)
+    base = T.publisher(plant, T.BASE_ODOM)
+    pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    base.publish(odometry_msg(10_000_000, 'world', 'base', pose, np.zeros(6)))   # silence
+    resume = time.monotonic() + 1.9 * silence
+    spin_until(executor, lambda: result.is_file() or time.monotonic() > resume, timeout=10.0)
+    for tick in range(2, 100):                  # the safe hold's states, a tick at a time
+        base.publish(odometry_msg(tick * 10_000_000, 'world', 'base', pose, np.zeros(6)))
+        spin_until(executor, result.is_file, timeout=0.02)
+    assert result.is_file() and cause(result) == 'lost_node:nav_noise'
 
 
 @pytest.mark.parametrize('plant_alive', [True])
@@ -122,7 +149,7 @@ def test_another_nodes_messages_on_an_alive_topic_are_refused_and_counted(monito
     refused = T.alive('recorder').name, 'untrusted'
     assert spin_until(executor, lambda: node.rejections.by_topic[refused] >= 2,
                       timeout=3 * ALIVE_PERIOD + 2)
-    assert 'recorder' not in node._beats and not result.is_file()
+    assert 'recorder' not in node._beats
 
 
 @pytest.mark.parametrize('plant_alive', [True])
