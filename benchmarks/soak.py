@@ -3,7 +3,9 @@
 Runs ``spacegnc mc SCENARIO --backend ros --record`` (every run recorded, ``--runs`` runs of
 ``--duration`` s) as a child process while a sampler reads ``/proc`` every second: each graph
 node's resident memory (by node and run, from its command line), and the processes left once a
-run's row is written. Afterwards it checks, and prints with the machine:
+run's row is written. The campaign dies with the soak (``die_with_parent``: a soak stopped by
+SIGTERM left its campaign running its graphs on). Afterwards it checks, and prints with the
+machine:
 
 - every run has one row and none ended without a verdict (``no_verdict``/``timeout`` causes);
 - no process of the campaign is left, nor a ``/dev/shm`` participant segment its nodes held,
@@ -35,11 +37,13 @@ import threading
 import time
 from collections import defaultdict
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 from episode_bags import info
 from episode_loop.graph import shm_locks, shm_port
 from machine import describe
+from monte_carlo.workers import die_with_parent
 
 #: A graph node's command line: its executable (``lib/<package>/<node>``), then ``--ros-args``
 #: with the episode file in its run's folder.
@@ -146,13 +150,17 @@ def main(argv: list[str] | None = None) -> int:
     stop = threading.Event()
     sampler = threading.Thread(target=sample, args=(out, seen, stop), daemon=True)
     start = time.monotonic()
-    sampler.start()
-    ros = subprocess.run([str(spacegnc), 'mc', *common, '--backend', 'ros', '--record',
-                          '--out', str(out / 'ros')], stdout=subprocess.DEVNULL)
+    ros = subprocess.Popen([str(spacegnc), 'mc', *common, '--backend', 'ros', '--record',
+                            '--out', str(out / 'ros')], stdout=subprocess.DEVNULL,
+                           preexec_fn=partial(die_with_parent, os.getpid()))
+    sampler.start()             # after the fork: no thread runs while the child is set up
+    ros.wait()
     wall = time.monotonic() - start
     stop.set()
     sampler.join()
     failures = []
+    if ros.returncode == 2:              # its input refused (the message above): nothing ran
+        return 2
     if ros.returncode not in (0, 1):     # 1: some run failed its verdict, reported below
         failures.append(f'spacegnc mc exited {ros.returncode}')
     time.sleep(2.0)
@@ -193,7 +201,8 @@ def main(argv: list[str] | None = None) -> int:
         if abs(change) > 0.10:
             failures.append(f'{name}: peak RSS changed {change:+.1%} from warm-up to the end')
     inproc = subprocess.run([str(spacegnc), 'mc', *common, '--backend', 'inproc', '--out',
-                             str(out / 'inproc')], stdout=subprocess.DEVNULL)
+                             str(out / 'inproc')], stdout=subprocess.DEVNULL,
+                            preexec_fn=partial(die_with_parent, os.getpid()))
     if inproc.returncode not in (0, 1):
         failures.append(f'the in-process campaign exited {inproc.returncode}')
     else:
