@@ -11,10 +11,12 @@ reported locked (``failures``: ``5@120.00``), as a telemetry ground station woul
 A watched node that dies ends the episode, ``lost_node:<name>``: every node writes
 ``episode/alive/<name>`` each second (``node_main.announce_alive``), and a node whose messages
 stop for ``alive_timeout`` wall seconds is lost (only the node's own count: another publisher
-on its topic is refused, ``untrusted``). DDS's own liveliness (a lease, its lapse an
-event) did this first; in 5 of 160 lockstep kills of the fault matrix no lapse came. The watch
-timer judges only when it fires on time: after the monitor itself was starved, the messages
-queued behind it are read first.
+on its topic is refused, ``untrusted``). DDS's own liveliness (a lease, its lapse an event)
+did this first; in 5 of 160 lockstep kills of the fault matrix no lapse came. The time runs
+from the episode's first input at the earliest: in one realtime fault trial the recorder's
+messages stopped for over 5 s while eight SCHED_FIFO nodes started up on two cores, before
+tick 0, and a live recorder was named lost. The watch timer judges only when it fires on time:
+after the monitor itself was starved, the messages queued behind it are read first.
 
 A node killed before its first message reached the monitor (under load: ``plant_sim`` killed at
 0.7 s, ``ctc_controller`` at 0.9 s) has none to stop; silence stands in, as a lockstep graph
@@ -121,6 +123,7 @@ class EpisodeMonitorNode(GraphNode):
         self._beats: dict[str, float] = {}          # node -> monotonic s of its last alive
         self._appeared: dict[str, float] = {}       # unheard node -> monotonic s it came
         self._heard: float | None = None            # monotonic s of the last input
+        self._started: float | None = None          # monotonic s of the first input
         self._alive_timeout = params['alive_timeout']
         self._silence_timeout = params['silence_timeout']
         self._watch_period = min(0.5, self._alive_timeout / 4, self._silence_timeout / 4)
@@ -149,6 +152,8 @@ class EpisodeMonitorNode(GraphNode):
     def _wanted(self, key: str, ns: int) -> bool:
         """A tick this input is judged at, not judged yet (the rest is never deserialised)."""
         self._heard = time.monotonic()
+        if self._started is None:
+            self._started = self._heard
         if self._verdict is not None:
             return False
         sample = key != 'joints' and ns % self._sample_ns == 0 and ns >= self._next_sample
@@ -200,15 +205,16 @@ class EpisodeMonitorNode(GraphNode):
         late, self._last_watch = now - self._last_watch > 2 * self._watch_period, now
         if self._verdict is not None or late:
             return
-        stopped = sorted((beat, name) for name, beat in self._beats.items()
-                         if now - beat > self._alive_timeout)
-        if stopped:
-            self._lost(stopped[0][1], f'no alive message for {self._alive_timeout:g} s')
-            return
         for name in self._watched:          # when each unheard node came on the graph
             if name not in self._beats and self.count_publishers(T.alive(name).name):
                 self._appeared.setdefault(name, now)
-        if self._heard is None:
+        if self._started is None or self._heard is None:
+            return
+        # Timed from the episode's first input at the earliest: a start-up stall is no loss.
+        stopped = sorted((beat, name) for name, beat in self._beats.items()
+                         if now - max(beat, self._started) > self._alive_timeout)
+        if stopped:
+            self._lost(stopped[0][1], f'no alive message for {self._alive_timeout:g} s')
             return
         silent, long = now - self._heard, UNHEARD_SILENCE * self._silence_timeout
         if PLANT in self._watched and PLANT not in self._beats and silent > self._silence_timeout:

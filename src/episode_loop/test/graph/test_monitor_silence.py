@@ -41,7 +41,12 @@ def silence():
 
 
 @pytest.fixture
-def monitor(tmp_path, plant_alive, silence):
+def first_input():
+    return True
+
+
+@pytest.fixture
+def monitor(tmp_path, plant_alive, silence, first_input):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     rclpy.init(domain_id=80 + os.getpid() % 20)
     episode = write_episode_file(episode_setup(sample_scenario(default_rng(0))), tmp_path)
@@ -56,16 +61,21 @@ def monitor(tmp_path, plant_alive, silence):
     executor.add_node(plant)
     alive = announce_alive(plant, 'plant_sim') if plant_alive else None
     assert spin_until(executor, lambda: ('plant_sim' in node._beats) == bool(alive))
-    base = T.publisher(plant, T.BASE_ODOM)
-    assert spin_until(executor, lambda: base.get_subscription_count() >= 1)
-    pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-    base.publish(odometry_msg(0, 'world', 'base', pose, np.zeros(6)))    # the first input
+    if first_input:
+        publish_first_input(executor, plant)
 
     yield node, plant, executor, result
     executor.shutdown()
     node.destroy_node()
     plant.destroy_node()
     rclpy.try_shutdown()
+
+
+def publish_first_input(executor, plant) -> None:
+    base = T.publisher(plant, T.BASE_ODOM)
+    assert spin_until(executor, lambda: base.get_subscription_count() >= 1)
+    pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    base.publish(odometry_msg(0, 'world', 'base', pose, np.zeros(6)))
 
 
 def cause(result) -> str:
@@ -161,3 +171,19 @@ def test_a_starved_monitor_reads_its_queued_messages_before_it_judges(monitor):
     time.sleep(ALIVE_TIMEOUT + 0.5)               # nothing spins: the monitor is starved
     spin_until(executor, result.is_file, timeout=ALIVE_TIMEOUT)
     assert not result.is_file()
+
+
+@pytest.mark.parametrize(('plant_alive', 'first_input'), [(True, False)])
+def test_messages_that_stop_before_the_first_input_are_timed_from_it(monitor):
+    """A realtime fault trial: a live recorder's messages stalled for over 5 s while the graph
+    started up, and it was named lost before tick 0. The time runs from the first input."""
+    node, plant, executor, result = monitor
+    for timer in plant.timers:                      # the plant's messages stop...
+        timer.cancel()
+    spin_until(executor, result.is_file, timeout=ALIVE_TIMEOUT + 1.0)
+    assert not result.is_file()                     # ...before the episode's first input
+    publish_first_input(executor, plant)
+    start = time.monotonic()
+    assert spin_until(executor, result.is_file, timeout=3 * ALIVE_TIMEOUT)
+    assert time.monotonic() - start > ALIVE_TIMEOUT - 0.5
+    assert cause(result) == 'lost_node:plant_sim'
