@@ -12,13 +12,13 @@ Shapes:
   axis segment with the same radius (the cylinder swept by a sphere: it contains the cylinder,
   so a clear capsule means a clear cylinder, and its distance is smooth along the link);
 * the base: the base link's URDF ``<collision>`` box, moving with the free-flyer;
-* obstacles (the target's body, its solar array): boxes fixed in an obstacle frame whose world
-  pose is given every tick (:meth:`CollisionScene.update`).
+* obstacles (the target's body, its solar arrays): boxes and cylinders fixed in an obstacle
+  frame whose world pose is given every tick (:meth:`CollisionScene.update`).
 
 Pairs (``CollisionScene.pairs``, arm shape first): link-base for every checked link except the
 one attached to the base (its joint's parent is the base; they touch by design), link-obstacle
 for every link and obstacle, and link-link for non-adjacent links (neither is the other's
-parent). Adjacent links share a joint and overlap there by construction.
+parent; ``self_collision``). Adjacent links share a joint and overlap there by construction.
 """
 
 from __future__ import annotations
@@ -39,6 +39,8 @@ Matrix = NDArray[np.float64]
 
 #: Links of paper 003's arm whose geometry is checked.
 ARM_LINKS_3DOF = ('link1', 'link2', 'link3')
+#: Links of the 7-DOF servicer's arm whose geometry is checked.
+ARM_LINKS_7DOF = tuple(f'link{i}' for i in range(1, 8))
 
 
 @dataclass(frozen=True)
@@ -60,9 +62,54 @@ class BoxObstacle:
                 f'expected 3 finite edge lengths, got {self.size!r}')
         require(bool(np.all(size > 0.0)), f'{self.name}.size',
                 f'a degenerate box: every edge must be > 0 m, got {self.size!r}')
-        center = np.asarray(self.center, dtype=float)
-        require(center.shape == (3,) and bool(np.all(np.isfinite(center))),
-                f'{self.name}.center', f'expected 3 finite coordinates, got {self.center!r}')
+        _check_center(self.name, self.center)
+
+    def shape(self) -> coal.Box:
+        return coal.Box(*map(float, self.size))
+
+    def placement(self) -> pin.SE3:
+        """The box in the obstacle frame (axes kept)."""
+        return pin.SE3(np.eye(3), np.asarray(self.center, dtype=float))
+
+
+@dataclass(frozen=True)
+class CylinderObstacle:
+    """A solid cylinder rigid with an obstacle frame, its axis along the frame's x (the
+    paper-000 target's body: :func:`target_sim.core.geometry.target_obstacles`).
+
+    :param name: e.g. ``body``.
+    :param radius: m (> 0).  :param length: along x, m (> 0).
+    :param center: (3,) the cylinder's centre in the obstacle frame, m.
+    """
+
+    name: str
+    radius: float
+    length: float
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for field_name in ('radius', 'length'):
+            value = getattr(self, field_name)
+            require(bool(np.isfinite(value)) and value > 0.0, f'{self.name}.{field_name}',
+                    f'a degenerate cylinder: must be a finite length > 0 m, got {value!r}')
+        _check_center(self.name, self.center)
+
+    def shape(self) -> coal.Cylinder:
+        return coal.Cylinder(float(self.radius), float(self.length))
+
+    def placement(self) -> pin.SE3:
+        """coal's cylinder lies along its z: turned onto the obstacle frame's x."""
+        onto_x = pin.utils.rotate('y', np.pi / 2.0)
+        return pin.SE3(onto_x, np.asarray(self.center, dtype=float))
+
+
+Obstacle = BoxObstacle | CylinderObstacle
+
+
+def _check_center(name: str, center: tuple[float, float, float]) -> None:
+    value = np.asarray(center, dtype=float)
+    require(value.shape == (3,) and bool(np.all(np.isfinite(value))), f'{name}.center',
+            f'expected 3 finite coordinates, got {center!r}')
 
 
 class Distances(NamedTuple):
@@ -100,14 +147,16 @@ class CollisionScene:
     :param urdf: the URDF the model came from (its ``<collision>`` elements are read).
     :param links: link names to check; each needs one ``<collision>`` cylinder.
     :param base_link: the link whose ``<collision>`` box is the base.
-    :param obstacles: boxes rigid with the obstacle frame.
+    :param obstacles: boxes and cylinders rigid with the obstacle frame.
+    :param self_collision: monitor the non-adjacent link-link pairs.
     :raises ValueError: naming ``collision.<link>`` for a checked link without collision geometry
         or with a degenerate cylinder, ``collision.base_link`` likewise, and the obstacle's field
-        for a degenerate box.
+        for a degenerate shape.
     """
 
     def __init__(self, model: pin.Model, urdf: str | Path, links: Sequence[str] = ARM_LINKS_3DOF,
-                 base_link: str = 'base_link', obstacles: Sequence[BoxObstacle] = ()) -> None:
+                 base_link: str = 'base_link', obstacles: Sequence[Obstacle] = (),
+                 self_collision: bool = True) -> None:
         self.model = model
         self.data = model.createData()
         urdf_geometry = pin.buildGeomFromUrdf(model, str(urdf), pin.GeometryType.COLLISION)
@@ -120,9 +169,9 @@ class CollisionScene:
         base_id = self._add_base(base_link, by_link.get(base_link, []))
         self._obstacle_ids, self._obstacle_local = [], []
         for obstacle in obstacles:
-            placement = pin.SE3(np.eye(3), np.asarray(obstacle.center, dtype=float))
+            placement = obstacle.placement()
             self._obstacle_ids.append(self.geometry.addGeometryObject(pin.GeometryObject(
-                obstacle.name, 0, 0, placement, coal.Box(*map(float, obstacle.size)))))
+                obstacle.name, 0, 0, placement, obstacle.shape())))
             self._obstacle_local.append(placement)
         base_joint = self.geometry.geometryObjects[base_id].parentJoint
         names: list[tuple[str, str]] = []
@@ -134,7 +183,8 @@ class CollisionScene:
             for oid, obstacle in zip(self._obstacle_ids, obstacles, strict=True):
                 names.append((link, obstacle.name))
                 self.geometry.addCollisionPair(pin.CollisionPair(gid, oid))
-            for other, other_id in zip(links[i + 1:], link_ids[i + 1:], strict=True):
+            later = zip(links[i + 1:], link_ids[i + 1:], strict=True) if self_collision else ()
+            for other, other_id in later:
                 other_joint = self.link_joints[other]
                 if model.parents[other_joint] != joint and model.parents[joint] != other_joint:
                     names.append((link, other))
@@ -168,21 +218,34 @@ class CollisionScene:
     def update(self, q: Vector, obstacle_pose: pin.SE3 | None = None) -> Distances:
         """Distances of every pair at configuration ``q`` (nq,) and obstacle frame pose (world).
 
-        Leaves the scene's ``data`` with the forward kinematics of ``q`` (joint placements),
-        which :meth:`point_jacobian` reads.
+        Leaves the scene's ``data`` with the joint placements and Jacobians of ``q``, which
+        :meth:`point_jacobian` reads.
+        """
+        pin.computeJointJacobians(self.model, self.data, q)     # and the joint placements
+        self._place_geometry(obstacle_pose)
+        pin.computeDistances(self.geometry, self.geometry_data)
+        # one pass: each read of a result through the bindings costs a few microseconds
+        rows = [(r.min_distance, r.getNearestPoint1(), r.getNearestPoint2(), r.normal)
+                for r in self.geometry_data.distanceResults]
+        distance, point_arm, point_other, normal = (np.array(column) for column in zip(*rows))
+        return Distances(distance, point_arm, point_other, normal)
+
+    def closest(self, q: Vector, obstacle_pose: pin.SE3 | None = None) -> tuple[int, float]:
+        """The closest pair's index and signed distance, m, as :meth:`update` finds them.
+
+        Without the witness points: reading them back through the bindings costs ~20 times
+        what coal's distances do, and a monitor needs only the smallest.
         """
         pin.forwardKinematics(self.model, self.data, q)
+        self._place_geometry(obstacle_pose)
+        k = pin.computeDistances(self.geometry, self.geometry_data)
+        return k, float(self.geometry_data.distanceResults[k].min_distance)
+
+    def _place_geometry(self, obstacle_pose: pin.SE3 | None) -> None:
         pin.updateGeometryPlacements(self.model, self.data, self.geometry, self.geometry_data)
         if obstacle_pose is not None:
             for gid, local in zip(self._obstacle_ids, self._obstacle_local, strict=True):
                 self.geometry_data.oMg[gid] = obstacle_pose * local
-        pin.computeDistances(self.geometry, self.geometry_data)
-        results = self.geometry_data.distanceResults
-        distance = np.array([r.min_distance for r in results])
-        point_arm = np.array([r.getNearestPoint1() for r in results])
-        point_other = np.array([r.getNearestPoint2() for r in results])
-        normal = np.array([r.normal for r in results])
-        return Distances(distance, point_arm, point_other, normal)
 
     def point_jacobian(self, shape: str, point: Vector) -> Matrix:
         """(3, nv) world-frame Jacobian of the world ``point`` rigid with link ``shape``.
@@ -191,7 +254,6 @@ class CollisionScene:
         (base twist in the base frame, then the joint rates).
         """
         joint = self.link_joints[shape]
-        pin.computeJointJacobians(self.model, self.data)
         jacobian = pin.getJointJacobian(self.model, self.data, joint,
                                         pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         lever = point - self.data.oMi[joint].translation

@@ -11,7 +11,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from scipy.optimize import minimize, minimize_scalar
-from space_manipulator_dynamics.core.collision import BoxObstacle, CollisionScene
+from space_manipulator_dynamics.core.collision import (
+    ARM_LINKS_7DOF,
+    BoxObstacle,
+    CollisionScene,
+    CylinderObstacle,
+)
 from space_manipulator_dynamics.core.config import ServicerConfig, resolve_urdf
 from space_manipulator_dynamics.core.model import load_urdf_model
 
@@ -166,3 +171,62 @@ def test_an_obstacle_on_the_arm_at_start_is_an_error(model):
     distances = sc.update(q, pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.9])))
     with pytest.raises(ValueError, match=r'obstacles\.body: body is -.* m from link2 at'):
         sc.check_clear(distances)
+
+
+def segment_cylinder_distance(a, b, cylinder_pose: pin.SE3, cylinder: CylinderObstacle) -> float:
+    """Distance of segment ab to the solid cylinder (axis: the obstacle frame's x), >= 0."""
+    centre = np.asarray(cylinder.center)
+
+    def gap(s: float) -> float:
+        local = cylinder_pose.actInv(a + s * (b - a)) - centre
+        axial = max(abs(local[0]) - cylinder.length / 2.0, 0.0)
+        radial = max(float(np.hypot(local[1], local[2])) - cylinder.radius, 0.0)
+        return float(np.hypot(axial, radial))
+
+    return min(minimize_scalar(gap, bounds=(0.0, 1.0), method='bounded',
+                               options={'xatol': 1e-10}).fun, gap(0.0), gap(1.0))
+
+
+def test_the_7dof_arm_against_a_cylinder_and_panels_matches_the_reference():
+    """The 7-DOF servicer's capsules (radius 0.06 m) against the paper-000 target's body (a
+    cylinder along its x) and panels (thin boxes), without the link-link pairs; ``closest``
+    agrees with ``update``."""
+    config = ServicerConfig()
+    model = load_urdf_model(config)
+    obstacles = (CylinderObstacle('body', 0.5, 0.4, (0.1, 0.0, 0.0)),
+                 BoxObstacle('panel', (0.02, 0.8, 0.3), (0.0, 0.9, 0.0)))
+    sc = CollisionScene(model, resolve_urdf(config.urdf), ARM_LINKS_7DOF, obstacles=obstacles,
+                        self_collision=False)
+    assert all(other in ('base_link', 'body', 'panel') for _, other in sc.pairs)
+    assert len(sc.pairs) == 6 + 7 * 2                 # link1 sits on the base
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(30):
+        q = pin.neutral(model)
+        q[7:] = rng.uniform(-np.pi, np.pi, 7)
+        rotation = pin.rpy.rpyToMatrix(*rng.uniform(-np.pi, np.pi, 3))
+        pose = pin.SE3(rotation, rng.uniform([1.0, -1.5, -1.5], [3.5, 1.5, 1.5]))
+        distances = sc.update(q, pose)
+        # GJK warm-starts from the last call: on the cylinder, the same pair to its tolerance
+        assert sc.closest(q, pose) == (distances.closest,
+                                       pytest.approx(distances.distance.min(), abs=1e-6))
+        for k, (arm, other) in enumerate(sc.pairs):
+            a, b = segment(sc, arm)
+            if other == 'body':     # GJK on a curved shape stops at its tolerance, ~1e-6 m
+                expected, tolerance = (segment_cylinder_distance(a, b, pose, obstacles[0])
+                                       - 0.06), 1e-5
+            elif other == 'panel':
+                expected, tolerance = segment_box_distance(a, b, pose, obstacles[1]) - 0.06, 1e-6
+            else:
+                continue
+            if expected > 1e-3:
+                assert distances.distance[k] == pytest.approx(expected, abs=tolerance), (arm,
+                                                                                       other)
+                checked += 1
+    assert checked > 300
+
+
+@pytest.mark.parametrize('radius, length', [(0.0, 0.4), (0.5, -0.1), (float('nan'), 0.4)])
+def test_a_degenerate_cylinder_obstacle_is_an_error(radius, length):
+    with pytest.raises(ValueError, match=r'body\.(radius|length): a degenerate cylinder'):
+        CylinderObstacle('body', radius, length)

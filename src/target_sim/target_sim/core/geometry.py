@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from space_manipulator_dynamics.core.collision import BoxObstacle, CylinderObstacle
 from spacegnc_util.core.validation import require, require_positive
 
 Matrix = NDArray[np.float64]
@@ -113,3 +114,19 @@ class TargetGeometry:
     def face_offset(self) -> float:
         """x of the servicer-facing face in the target frame, ``-h / 2``, m."""
         return -0.5 * self.height
+
+
+#: m, the solar panels' thickness as collision geometry (their inertia neglects it).
+PANEL_THICKNESS = 0.02
+
+
+def target_obstacles(geometry: TargetGeometry, panel_thickness: float = PANEL_THICKNESS
+                     ) -> tuple[CylinderObstacle, BoxObstacle, BoxObstacle]:
+    """The target as collision shapes in its frame: the body and the two panels (issue 15's
+    obstacles for the 7-DOF servicer)."""
+    require_positive('panel_thickness', panel_thickness)
+    g = geometry
+    panel = (panel_thickness, g.panel_span, g.panel_width)
+    return (CylinderObstacle('body', g.radius, g.height),
+            BoxObstacle('panel_pos_y', panel, (0.0, g.panel_offset, 0.0)),
+            BoxObstacle('panel_neg_y', panel, (0.0, -g.panel_offset, 0.0)))
