@@ -37,7 +37,8 @@ def in_process(scenario: MotionSyncScenario) -> EpisodeResult:
 def differences(outcome: GraphResult, reference: EpisodeResult,
                 samples: int | None = None) -> list[str]:
     """How the graph's episode differs from the in-process one: series to 1e-9, the same
-    verdict (``samples``: how many the series must have, the reference's by default)."""
+    verdict and smallest clearance (``samples``: how many the series must have, the
+    reference's by default)."""
     result = outcome.result
     if result is None:
         return [f'no verdict: {outcome.cause}; '
@@ -63,6 +64,11 @@ def differences(outcome: GraphResult, reference: EpisodeResult,
                        ('min_singular_value', reference.min_singular_value)):
         if result[key] != pytest.approx(value, abs=1e-9):
             out.append(f'{key}: graph {result[key]}, in process {value}')
+    if np.isfinite(reference.min_clearance):
+        graph = (result.get('min_clearance'), result.get('closest_pair'))
+        if graph != (pytest.approx(reference.min_clearance, abs=1e-9), reference.closest_pair):
+            out.append(f'clearance: graph {graph}, in process '
+                       f'{(reference.min_clearance, reference.closest_pair)}')
     return out
 
 

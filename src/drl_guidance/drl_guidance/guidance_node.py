@@ -8,6 +8,10 @@ target stamped k, runs the guidance core on them and publishes
 the set-point segment starting at k on ``guidance/setpoint``. A failure-aware law (its
 ``uses_health``: ``classical_aware``) also waits for ``servicer/joint_health`` stamped k and is
 told the locked joints; the others never subscribe to it (the unaware case of paper 002).
+With ``safety_filter`` (or a ``+filter`` guidance in the episode file) the law's rates pass
+through the control-barrier-function filter (``drl_guidance.core.safety_filter``) that keeps
+the arm clear of the target and its base, and the node logs every
+:data:`FILTER_LOG_STEPS` steps how many commands it changed and by how much.
 
 Hostile input (``RELIABILITY.md``): an input is parsed first (NaN/Inf, sizes, names are
 counted by kind), then its stamp: older than the next guidance tick, or more than ``horizon``
@@ -46,13 +50,19 @@ from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from spacegnc_util.ros.stamp_join import StampJoin
 from target_sim.core.setup import goal_twist
 
-from .core.selection import build_guidance, select_guidance
+from .core.safety_filter import FilteredGuidance
+from .core.selection import build_guidance, select_guidance, with_safety_filter
+
+#: Guidance steps between two logs of what the safety filter changed (30 s at 0.3 s).
+FILTER_LOG_STEPS = 100
 
 PARAMS = (
     Param('episode_file', '', 'episode YAML written by spacegnc launch (guidance section)'),
     Param('policy_file', '', "act with this policy file instead of the episode file's "
           "guidance law ('ppo': the policy drl_guidance ships for the episode's task; a .onnx "
           "file: served by onnxruntime, torch not imported; '': keep it)"),
+    Param('safety_filter', False, "put the safety filter behind the guidance law (the episode "
+          "file's choice when false)"),
     Param('horizon', 1.0, 'inputs stamped more than this many sim seconds after the next '
           'guidance tick, or after the newest input taken, are rejected: nothing of the graph '
           'is that far ahead', 0.01, 100.0),
@@ -69,7 +79,13 @@ class GuidanceNode(GraphNode):
         setup = load_section(params['episode_file'], 'guidance', GuidanceSetup)
         if params['policy_file']:
             setup = select_guidance(setup, params['policy_file'])
+        if params['safety_filter']:
+            setup = with_safety_filter(setup)
         self._guidance = build_guidance(setup)     # a bad policy file stops here, exit code 2
+        filtered = isinstance(self._guidance, FilteredGuidance)
+        self._filter_stats = self._guidance.filter.stats if filtered else None
+        if filtered:
+            self.get_logger().info('the safety filter guards the guidance law')
         if setup.kind == 'policy':
             self.get_logger().info(f'acting with the policy {setup.policy_file}')
         self._names = self._guidance.servicer.joint_names
@@ -132,6 +148,9 @@ class GuidanceNode(GraphNode):
         self._setpoint.publish(segment_msg(ns, self._names, segment.positions,
                                            segment.velocities, segment.accelerations))
         self._next_ns = ns + self._period_ns
+        stats = self._filter_stats
+        if stats is not None and stats.steps % FILTER_LOG_STEPS == 0:
+            self.get_logger().info(f'safety filter at t = {t:g} s: {stats}')
 
 
 def main(args: list[str] | None = None) -> None:

@@ -2,7 +2,9 @@
 
 At every sample tick it computes e_pax, e_ptx, e_alpha from the true ee pose, base attitude and
 goal (the errors of the task its section names, as the in-process loop judges them); at every
-check tick the smallest singular value of the GJM. It publishes them on ``episode/status``,
+check tick the smallest singular value of the GJM and, where its section asks, the arm's
+clearance to the target and its base (``min_clearance``, ``closest_pair``; from the true joints
+and goal: :mod:`episode_loop.core.clearance`). It publishes them on ``episode/status``,
 and when the episode ends (time limit or singular configuration) the verdict, which it also
 writes to ``result_file``. It also listens to ``servicer/joint_health`` at its sample ticks
 (paper 002): the status and the result name each failed joint with the first sample it was
@@ -66,6 +68,7 @@ from spacegnc_util.ros.stamp_filter import subscribe_by_stamp
 from spacegnc_util.ros.stamp_join import StampJoin
 from spacegnc_util.ros.trusted import TrustedInputs
 
+from .core.clearance import ClearanceMonitor
 from .core.episode_setup import MonitorSetup
 from .core.verdict import Verdict, evaluate
 from .tasks import get_task
@@ -115,6 +118,10 @@ class EpisodeMonitorNode(GraphNode):
         self._columns: tuple[str, ...] = ()          # the task's extra error columns
         self._inside: list[bool] = []
         self._min_sv = math.inf
+        self._clearance = (ClearanceMonitor(setup.servicer, setup.shape) if setup.clearance
+                           else None)
+        # the inputs of a check tick (the clearance places the target from the goal)
+        self._check_keys = ('joints', 'base', 'payload', *(('goal',) * setup.clearance))
         self._verdict: Verdict | None = None
         self._rejections = self.rejections
         self._status = T.publisher(self, T.STATUS)
@@ -157,7 +164,7 @@ class EpisodeMonitorNode(GraphNode):
         if self._verdict is not None:
             return False
         sample = key != 'joints' and ns % self._sample_ns == 0 and ns >= self._next_sample
-        check = (key in ('joints', 'base', 'payload') and ns % self._check_ns == 0
+        check = (key in self._check_keys and ns % self._check_ns == 0
                  and ns >= self._next_check)
         return sample or check
 
@@ -237,7 +244,8 @@ class EpisodeMonitorNode(GraphNode):
         while self._verdict is None:
             ns = min(self._next_sample, self._next_check)
             is_sample, is_check = ns == self._next_sample, ns == self._next_check
-            names = ('base', *(('ee', 'goal') if is_sample else ()),
+            goal = is_sample or (is_check and self._clearance is not None)
+            names = ('base', *(('ee',) if is_sample else ()), *(('goal',) if goal else ()),
                      *(('joints',) if is_check else ()), *(('payload',) * self._ball))
             inputs = self._join.take(ns, names)
             if inputs is None:
@@ -252,6 +260,8 @@ class EpisodeMonitorNode(GraphNode):
                 sigma = float(self._servicer.gjm_singular_values(q)[-1])
                 self._min_sv = min(self._min_sv, sigma)
                 singular = sigma < self._setup.min_singular_value
+                if self._clearance is not None:
+                    self._clearance.check(q, got['goal'])
                 self._next_check += self._check_ns
             if singular or ns >= self._end_ns:
                 self._finish(singular)
@@ -273,7 +283,16 @@ class EpisodeMonitorNode(GraphNode):
         self._publish(DiagnosticStatus.OK, 'running', {
             't': t, 'along': errors.along, 'across': errors.across,
             'attitude_deg': math.degrees(errors.attitude), 'inside': inside,
-            'min_singular_value': self._min_sv, 'failures': self._failures_text})
+            'min_singular_value': self._min_sv, 'failures': self._failures_text,
+            **self._clearance_values})
+
+    @property
+    def _clearance_values(self) -> dict[str, object]:
+        """The smallest clearance so far and its pair (none where it is not measured)."""
+        if self._clearance is None:
+            return {}
+        smallest = self._clearance.smallest
+        return {'min_clearance': smallest.distance, 'closest_pair': smallest.pair}
 
     def _finish(self, singular: bool, cause: str = '') -> None:
         """Judge the series; ``cause`` overrides the verdict's (a lost node)."""
@@ -286,7 +305,7 @@ class EpisodeMonitorNode(GraphNode):
         summary = {'success': verdict.success, 'first_entry': verdict.first_entry,
                    'longest_inside': verdict.longest_inside, 'cause': verdict.cause,
                    'min_singular_value': self._min_sv, 'stopped_singular': singular,
-                   'failures': self._failures_text}
+                   'failures': self._failures_text, **self._clearance_values}
         if self._result_file:       # write then rename: readers never see half a file
             path = Path(self._result_file)
             partial = path.with_name(path.name + '.partial')

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from drl_guidance.core.capture import CaptureGeometry, ResolvedRateConfig, ResolvedRateGuidance
 from drl_guidance.core.safety_filter import FilteredGuidance, SafetyFilter, SafetyFilterConfig
+from drl_guidance.core.selection import FILTER_SUFFIX
 from episode_loop.tasks.capture import TASK, CaptureScenario, reachable
 from episode_loop.tasks.capture_episode import CaptureResult, run_capture
 from spacegnc_util.core.dataclass_io import from_dict
@@ -35,7 +36,6 @@ from .motion_sync_system import check_runnable, randomisation
 
 #: Guidance names of a capture campaign.
 LAWS = ('resolved_rate', 'direct')
-FILTER_SUFFIX = '+filter'
 
 
 def parse_guidance(name: str) -> tuple[str, bool]:

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from drl_guidance.core.safety_filter import FilteredGuidance
 from drl_guidance.core.selection import build_guidance
 from episode_loop.core.episode_setup import EpisodeSetup
 from episode_loop.core.pose_errors import Thresholds
@@ -153,8 +155,9 @@ def episode(args: argparse.Namespace) -> int:
     line, title = _describe(args, chosen, guidance)
     print(line)
     setup = guided_setup(chosen, guidance)
+    law = build_guidance(setup.guidance)
     start = time.perf_counter()
-    result = run_episode(setup, build_guidance(setup.guidance))
+    result = run_episode(setup, law)
     wall = time.perf_counter() - start
     out = Path(args.out)
     figure = plot_ee_errors(result, out / 'ee_errors.png', chosen.thresholds.position,
@@ -164,6 +167,11 @@ def episode(args: argparse.Namespace) -> int:
     print(f'{result.t[-1]:.1f} s simulated in {wall:.2f} s wall '
           f'({result.t[-1] / wall:.0f}x real time); smallest GJM singular value '
           f'{result.min_singular_value:.3f}')
+    if math.isfinite(result.min_clearance):
+        print(f'smallest clearance {result.min_clearance:.3f} m ({result.closest_pair})'
+              + (': CONTACT' if result.min_clearance < 0.0 else ''))
+    if isinstance(law, FilteredGuidance):
+        print(f'safety filter: {law.filter.stats}')
     if verdict.success:
         print(f'verdict: SUCCESS: inside {region(chosen.thresholds)} from '
               f'{verdict.first_entry:.1f} s, longest stay {verdict.longest_inside:.1f} s')

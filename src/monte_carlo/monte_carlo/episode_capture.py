@@ -71,9 +71,7 @@ def capture_episode(args: argparse.Namespace) -> int:
           f'{result.min_distance * 100:.1f} cm ({result.closest_pair}), joint rates at '
           f'{result.rate_use:.0%} of the limit on average')
     if safety is not None:
-        stats = safety.stats
-        print(f'safety filter: changed {stats.changed} of {result.steps} commands (at most '
-              f'{stats.max_change:.3f} rad/s), infeasible {stats.infeasible}')
+        print(f'safety filter: {safety.stats}')
     success, cause = outcome(result)
     if success:
         print(f'verdict: SUCCESS: captured at {result.capture_time:.1f} s, no contact')

@@ -106,7 +106,8 @@ def write_html(out: Path, campaign: dict, summary: dict, rows: list[dict[str, st
             ['cause', 'runs'], [[esc(c), n] for c, n in sorted(summary['causes'].items())])]
     timed = [(name, summary[key]) for name, key in (
         ('first entry [s]', 'first_entry_s'), ('longest inside [s]', 'longest_inside_s'),
-        ('smallest GJM singular value', 'min_singular_value'), ('wall per run [s]', 'wall_s'))
+        ('smallest GJM singular value', 'min_singular_value'),
+        ('smallest clearance [m]', 'min_clearance_m'), ('wall per run [s]', 'wall_s'))
         if summary.get(key)]
     if timed:
         parts += ['<h2>Statistics</h2>', _table(

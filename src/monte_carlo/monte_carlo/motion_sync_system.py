@@ -121,7 +121,8 @@ class MotionSyncSystem:
                   'base_offset', 'joint_offset_deg', 'locked_joint', 'lock_time', 'grasp_y',
                   'grasp_z')
     columns = (*parameters, 'first_entry', 'longest_inside', 'final_along', 'final_across',
-               'final_attitude_deg', 'min_singular_value', 'duration')
+               'final_attitude_deg', 'min_singular_value', 'min_clearance', 'closest_pair',
+               'duration')
     #: The parameters as the papers name them, with their units (report axes and headings).
     labels = {'omega_trg_deg': r'target spin rate $\omega_{trg}$ [deg/s]',
               'omega_err_deg': r'spin-rate error $\omega_{err}$ [deg/s]',
@@ -181,7 +182,8 @@ class MotionSyncSystem:
                           'attitude': episode.attitude, 'success': v.success,
                           'first_entry': v.first_entry, 'longest_inside': v.longest_inside,
                           'cause': v.cause, 'min_singular_value': episode.min_singular_value,
-                          **episode.extra}
+                          'min_clearance': episode.min_clearance,
+                          'closest_pair': episode.closest_pair, **episode.extra}
             yield self.row(spec, scenario, result)
 
     def row(self, spec: RunSpec, scenario: MotionSyncScenario,
@@ -224,6 +226,9 @@ def _row(spec: RunSpec, scenario: MotionSyncScenario, result: Mapping[str, Any])
         'lock_time': ' '.join(f'{lock.time:g}' for lock in scenario.locks),
         'grasp_y': scenario.grasp_point[0], 'grasp_z': scenario.grasp_point[1],
         'duration': scenario.duration,
+        # the arm's smallest clearance to the target and its base (none from a lost graph)
+        'min_clearance': result.get('min_clearance', math.nan),
+        'closest_pair': result.get('closest_pair', ''),
     }
     return {**row, **result_columns(result, scenario.monitor_rate_hz)}
 

@@ -62,8 +62,21 @@ def summarise(campaign: dict, rows: list[dict[str, str]]) -> dict:
         'first_entry_s': _stats(_floats(rows, 'first_entry')),
         'longest_inside_s': _stats(_floats(rows, 'longest_inside')),
         'min_singular_value': _stats(_floats(rows, 'min_singular_value')),
+        'min_clearance_m': _stats(_floats(rows, 'min_clearance')),
+        'contact_runs': _contacts(rows),
         'wall_s': _stats(_floats(rows, 'wall_s')),
     }
+
+
+def _contacts(rows: list[dict[str, str]]) -> dict[str, float] | None:
+    """Runs whose arm touched the target or its base (smallest clearance < 0), with the
+    Wilson 95 % upper bound on that rate; None where no clearance was measured."""
+    clearance = _floats(rows, 'min_clearance')
+    measured = clearance[np.isfinite(clearance)]
+    if measured.size == 0:
+        return None
+    rate = success_rate(int((measured < 0.0).sum()), int(measured.size))
+    return {'runs': rate.successes, 'of': int(measured.size), 'upper_95': rate.high}
 
 
 def _envelope(out: Path, rows: list[dict[str, str]], thresholds: dict[str, float]) -> Path | None:
@@ -165,8 +178,15 @@ def write_report(out: Path) -> Path:
         lines.append('')
     timed = [(name, summary[key]) for name, key in (
         ('first entry (s)', 'first_entry_s'), ('longest inside (s)', 'longest_inside_s'),
-        ('smallest GJM singular value', 'min_singular_value'), ('wall per run (s)', 'wall_s'))
+        ('smallest GJM singular value', 'min_singular_value'),
+        ('smallest clearance to the target and base (m)', 'min_clearance_m'),
+        ('wall per run (s)', 'wall_s'))
         if summary[key]]
+    if summary['contact_runs']:
+        contact = summary['contact_runs']
+        lines += [f'Arm in contact with the target or its base in {contact["runs"]} of '
+                  f'{contact["of"]} runs (Wilson 95 % upper bound {contact["upper_95"]:.1%}).',
+                  '']
     if timed:
         lines += ['| quantity | runs | mean | median | min | max |', '|---|---|---|---|---|---|']
         lines += [f'| {name} | {s["n"]} | {s["mean"]:.3f} | {s["median"]:.3f} | '

@@ -1,102 +1,38 @@
-"""Guidance for paper 003's capture: what the coal distances say about a joint-rate command, the
-classical resolved-rate law with a repulsive term, and the wrapper that puts the safety filter
-(:mod:`.safety_filter`) behind any law.
+"""Guidance for paper 003's capture: the classical resolved-rate law with a repulsive term on
+the coal distances (:mod:`.pair_rates`), and the capture scene it and the safety filter
+(:mod:`.safety_filter`) read.
 
-Notation: ``u`` (3,) the arm's joint rates (the action), ``d_k`` the signed distance of pair k
-(arm shape first), ``n_k`` the unit normal from the arm shape's witness point ``a_k`` to the
-other's ``b_k``. With the base's motion left out (free flying it is held; free floating the
-1000 kg base moves ~2 % of the arm's motion), ``d_k`` changes as ::
-
-    d'_k = n_k . (v(b_k) - v(a_k)) = g_k u + drift_k
-    g_k = n_k^T (J_b[:, arm] - J_a[:, arm])     (J_b = 0 for the base box and the target)
-    drift_k = n_k . (v_t + w_t x (b_k - r_t))   (the target's motion; 0 for base and links)
-
-The target's pose and twist come from navigation's goal: the goal is the grasp point rigid
-with the target, with the target's axes (standoff 0), so ``oMt = oMg * (I, -grasp_t)``.
+The scene leaves the base's motion out (free flying it is held; free floating the 1000 kg
+base moves ~2 % of the arm's motion). The goal is the grasp point rigid with the target, with
+the target's axes (standoff 0), so ``oMt = oMg * (I, -grasp_t)``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from episode_loop.core.nav_state import NavState
 from episode_loop.tasks.capture import CaptureScenario, collision_scene
 from numpy.typing import NDArray
-from space_manipulator_dynamics.core.collision import Distances
 from spacegnc_util.core.validation import require_non_negative, require_positive
 
+from .pair_rates import ClearanceGeometry
+
 Vector = NDArray[np.float64]
-Matrix = NDArray[np.float64]
 
 
-class PairRates(NamedTuple):
-    """The distances at one navigation state and how the joint rates move them.
+class CaptureGeometry(ClearanceGeometry):
+    """The capture scenario's scene in the controller's model (``ctc.model``).
 
-    :param distances: every pair's coal distances.
-    :param gradient: (p, 3) ``g_k``: d'_k per joint rate.
-    :param drift: (p,) ``drift_k``: d'_k from the target's motion alone, m/s.
-    :param ee: (3,) ee position, world.  :param ee_jacobian: (3, 3) over the arm joints.
-    """
-
-    distances: Distances
-    gradient: Matrix
-    drift: Vector
-    ee: Vector
-    ee_jacobian: Matrix
-
-
-class CaptureGeometry:
-    """The guidance side's collision scene (the controller's model) read at a navigation state.
-
-    :param scenario: gives the target's boxes, the grasp point in the target frame and the
-        model guidance believes in (``ctc.model``).
+    :param scenario: gives the target's boxes and the grasp point in the target frame.
     """
 
     def __init__(self, scenario: CaptureScenario) -> None:
-        self.scene = collision_scene(scenario, scenario.ctc.model)
-        self.model = self.scene.model
-        self._ee_frame = self.model.getFrameId(scenario.ctc.model.ee_frame)
-        self._target_in_goal = pin.SE3(np.eye(3), -scenario.grasp_in_target)
-        self._arm = slice(6, self.model.nv)
-        self._cached: tuple[float, PairRates] | None = None
-
-    def target_pose(self, nav: NavState) -> pin.SE3:
-        """``oMt`` from navigation's goal (see the module docstring)."""
-        return nav.goal * self._target_in_goal
-
-    def forget(self) -> None:
-        """Drop the cached read (benchmarks time the read itself)."""
-        self._cached = None
-
-    def at(self, nav: NavState) -> PairRates:
-        """:class:`PairRates` at ``nav`` (computed once per navigation time)."""
-        if self._cached is not None and self._cached[0] == nav.t:
-            return self._cached[1]
-        distances = self.scene.update(nav.q, self.target_pose(nav))
-        velocity, omega = nav.goal_twist[:3], nav.goal_twist[3:]
-        gradient = np.zeros((len(self.scene.pairs), self.model.nv - 6))
-        drift = np.zeros(len(self.scene.pairs))
-        for k, (arm, other) in enumerate(self.scene.pairs):
-            normal = distances.normal[k]
-            row = -normal @ self.scene.point_jacobian(arm, distances.point_arm[k])[:, self._arm]
-            if other in self.scene.link_joints:
-                row += normal @ self.scene.point_jacobian(
-                    other, distances.point_other[k])[:, self._arm]
-            elif other != 'base_link':
-                # the target point's velocity: the goal's twist moved to b_k (rigid body)
-                lever = distances.point_other[k] - nav.goal.translation
-                drift[k] = normal @ (velocity + np.cross(omega, lever))
-            gradient[k] = row
-        ee_jacobian = pin.computeFrameJacobian(self.model, self.scene.data, nav.q, self._ee_frame,
-                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        ee = pin.updateFramePlacement(self.model, self.scene.data, self._ee_frame)
-        result = PairRates(distances, gradient, drift, ee.translation.copy(),
-                           ee_jacobian[:3, self._arm])
-        self._cached = (nav.t, result)
-        return result
+        super().__init__(collision_scene(scenario, scenario.ctc.model),
+                         scenario.ctc.model.ee_frame,
+                         pin.SE3(np.eye(3), -scenario.grasp_in_target))
 
 
 @dataclass(frozen=True)

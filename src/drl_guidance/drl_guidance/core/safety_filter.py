@@ -1,7 +1,7 @@
 """A control-barrier-function safety filter on any guidance law's joint-rate command.
 
 For every monitored pair k the barrier is ``h_k = d_k - margin`` (coal's signed distance, see
-:mod:`.capture` for ``g_k`` and ``drift_k``). The filter returns the rates closest to the
+:mod:`.pair_rates` for ``g_k`` and ``drift_k``). The filter returns the rates closest to the
 command ``u_ref`` that keep every barrier's decay no faster than ``gamma h_k`` (Ames et al.,
 "Control barrier functions: theory and applications", ECC 2019, eq. (8))::
 
@@ -26,9 +26,9 @@ least-violating thing and reports it (``FilterStats.infeasible``). Pairs farther
 ``activation`` get no row bound (their ``l`` is -inf), so the QP keeps one fixed size.
 
 Solver: proxsuite's dense ProxQP (Bambade et al., RSS 2022), warm-started from the last
-solution; a 4-variable problem with ~10 rows is what its dense backend is built for (OSQP's
-sparse ADMM would need more iterations to the same accuracy; benchmark:
-``benchmarks/bench_safety_filter.py``).
+solution; a problem of 4 or 8 variables and 10-60 rows is what its dense backend is built for
+(OSQP's sparse ADMM would need more iterations to the same accuracy; benchmark:
+``benchmarks/safety_filter.py``).
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 from spacegnc_util.core.validation import require, require_non_negative, require_positive
 
-from .capture import CaptureGeometry
+from .pair_rates import ClearanceGeometry
 
 Vector = NDArray[np.float64]
 
@@ -94,12 +94,16 @@ class FilterStats:
         self.total_change += change
         self.max_change = max(self.max_change, change)
 
+    def __str__(self) -> str:
+        return (f'changed {self.changed}/{self.steps} commands (at most '
+                f'{self.max_change:.3g} rad/s), barrier kept by slack {self.infeasible} times')
+
 
 @dataclass
 class SafetyFilter:
     """The CBF-QP above, one per episode (it warm-starts from its last solution)."""
 
-    geometry: CaptureGeometry
+    geometry: ClearanceGeometry
     config: SafetyFilterConfig = field(default_factory=SafetyFilterConfig)
     stats: FilterStats = field(default_factory=FilterStats)
 
@@ -122,7 +126,7 @@ class SafetyFilter:
         self._initialised = False
 
     def __call__(self, nav: NavState, command: Vector) -> Vector:
-        """The filtered joint rates (3,) for ``command`` at ``nav``."""
+        """The filtered joint rates (one per arm joint) for ``command`` at ``nav``."""
         cfg = self.config
         state = self.geometry.at(nav)
         distance = state.distances.distance
@@ -154,6 +158,16 @@ class FilteredGuidance:
     def __init__(self, law, safety_filter: SafetyFilter) -> None:
         self.law = law
         self.filter = safety_filter
+
+    @property
+    def servicer(self):
+        """The law's servicer model (the guidance node names its joints)."""
+        return self.law.servicer
+
+    @property
+    def uses_health(self) -> bool:
+        """Whether the law reads the joints' health."""
+        return getattr(self.law, 'uses_health', False)
 
     def __call__(self, nav: NavState) -> Vector:
         return self.filter(nav, self.law(nav))

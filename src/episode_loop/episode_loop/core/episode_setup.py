@@ -20,11 +20,48 @@ from spacegnc_util.core.validation import (
     require_non_negative,
     require_positive,
 )
+from target_sim.core.geometry import TargetGeometry
 from target_sim.core.setup import TargetSetup
 
 from .pose_errors import Thresholds
 
 GUIDANCE_KINDS = ('dls', 'dls_aware', 'policy')
+
+
+@dataclass(frozen=True)
+class TargetShape:
+    """The target's collision shapes, placed from the goal (``oMee = oMt * tMg * gMee``, see
+    ``target_sim.core.grasp``): what the safety filter keeps the arm clear of and what the
+    monitor measures the arm's clearance to (:mod:`.clearance`).
+
+    :param target: the target's geometry (as the target section's).
+    :param grasp_point: (3,) the grasp point in the target frame, m.
+    :param standoff: the goal's distance in front of the grasp point, m.
+    """
+
+    target: TargetGeometry = field(default_factory=TargetGeometry)
+    grasp_point: tuple[float, float, float] = (-0.25, 0.0, 0.0)
+    standoff: float = 0.4
+
+    def __post_init__(self) -> None:
+        require_non_negative('standoff', self.standoff)
+
+
+@dataclass(frozen=True)
+class SafetySetup:
+    """The safety filter behind the guidance law (issue 15; ``drl_guidance.core.safety_filter``).
+
+    :param enabled: filter the law's command (off: it goes out unchanged).
+    :param margin: m, the clearance every arm-target and arm-base pair keeps.
+    :param shape: the target it keeps the arm clear of.
+    """
+
+    enabled: bool = False
+    margin: float = 0.03
+    shape: TargetShape = field(default_factory=TargetShape)
+
+    def __post_init__(self) -> None:
+        require_non_negative('safety.margin', self.margin)
 
 
 @dataclass(frozen=True)
@@ -41,6 +78,7 @@ class GuidanceSetup:
     :param task: the episode's task (``ppo`` names the policy shipped for it).
     :param setpoint_leak: 1/s, the set-point anti-windup around whichever law guides (0: off;
         paper 001's unknown held target: see ``drl_guidance.core.setpoint_leak``).
+    :param safety: the safety filter behind the law (off by default).
     """
 
     kind: str = 'dls'
@@ -51,6 +89,7 @@ class GuidanceSetup:
     arm_q0: tuple[float, ...] = ()
     setpoint_leak: float = 0.0
     task: str = 'motion_sync'
+    safety: SafetySetup = field(default_factory=SafetySetup)
 
     def __post_init__(self) -> None:
         require_choice('kind', self.kind, GUIDANCE_KINDS)
@@ -70,7 +109,10 @@ class MonitorSetup:
     :param period: error sampling period, s.
     :param check_period: period of the singularity check, s.
     :param min_singular_value: singular-configuration stop threshold.
-    :param servicer: the true servicer (for the GJM).
+    :param servicer: the true servicer (for the GJM and the clearance).
+    :param clearance: measure the arm's clearance to the target and its base at every check
+        (:mod:`.clearance`; off for the tasks whose arm holds the target).
+    :param shape: the target those clearances are to.
     """
 
     task: str = 'motion_sync'
@@ -80,6 +122,8 @@ class MonitorSetup:
     check_period: float = 0.3
     min_singular_value: float = 0.02
     servicer: ServicerConfig = field(default_factory=ServicerConfig)
+    clearance: bool = False
+    shape: TargetShape = field(default_factory=TargetShape)
 
     def __post_init__(self) -> None:
         for name in ('duration', 'period', 'check_period'):

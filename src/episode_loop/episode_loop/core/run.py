@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from .clearance import NOT_MEASURED, ClearanceMonitor
 from .episode_setup import EpisodeSetup
 from .loop import EpisodeSim
 from .nav_state import NavState
@@ -29,6 +30,9 @@ class EpisodeResult:
     :param stopped_singular: the episode stopped early on a singular configuration.
     :param extra: the task's extra error columns by name, (k,) each (e.g. paper 001's
         ``ee_attitude`` and ``joint_angle``).
+    :param min_clearance: the arm's smallest clearance to the target and its base at the
+        guidance steps, m (< 0: contact; inf when the task measures none).
+    :param closest_pair: the pair that had it (``link7-body``).
     """
 
     t: NDArray[np.float64]
@@ -39,6 +43,8 @@ class EpisodeResult:
     verdict: Verdict
     stopped_singular: bool
     extra: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    min_clearance: float = float('inf')
+    closest_pair: str = ''
 
 
 def run_episode(setup: EpisodeSetup, guidance: Guidance,
@@ -51,9 +57,12 @@ def run_episode(setup: EpisodeSetup, guidance: Guidance,
     """
     sim = EpisodeSim(setup)
     monitor = setup.monitor
+    clearance = ClearanceMonitor(monitor.servicer, monitor.shape) if monitor.clearance else None
     samples = []
     min_sv = sim.smallest_singular_value()
     singular = min_sv < monitor.min_singular_value
+    if clearance is not None:
+        clearance.check(sim.plant.q, sim.goal())
     if observe is not None:
         observe(sim, min_sv)
     while not sim.done and not singular:
@@ -61,6 +70,8 @@ def run_episode(setup: EpisodeSetup, guidance: Guidance,
         sigma = sim.smallest_singular_value()
         min_sv = min(min_sv, sigma)
         singular = sigma < monitor.min_singular_value
+        if clearance is not None:
+            clearance.check(sim.plant.q, sim.goal())
         if observe is not None:
             observe(sim, sigma)
     t = np.array([s[0] for s in samples])
@@ -69,5 +80,6 @@ def run_episode(setup: EpisodeSetup, guidance: Guidance,
     inside = [monitor.thresholds.inside(s[1]) for s in samples]
     verdict = evaluate(t, inside, monitor.period, monitor.thresholds.hold_time, singular)
     extra = {name: errors[:, i] for i, name in enumerate(names[4:], 4)}
+    smallest = clearance.smallest if clearance is not None else NOT_MEASURED
     return EpisodeResult(t, errors[:, 0], errors[:, 1], errors[:, 2], min_sv, verdict, singular,
-                         extra)
+                         extra, smallest.distance, smallest.pair)

@@ -29,7 +29,13 @@ from target_sim.core.dynamics import TargetConfig
 from target_sim.core.geometry import TargetGeometry
 from target_sim.core.setup import TargetSetup
 
-from ..core.episode_setup import EpisodeSetup, GuidanceSetup, MonitorSetup
+from ..core.episode_setup import (
+    EpisodeSetup,
+    GuidanceSetup,
+    MonitorSetup,
+    SafetySetup,
+    TargetShape,
+)
 from ..core.pose_errors import PoseErrors, pose_errors
 from .common import EpisodeTiming, check_vector
 
@@ -146,14 +152,15 @@ def episode_setup(scenario: MotionSyncScenario) -> EpisodeSetup:
     v0 = np.zeros(servicer.nv)
     v0[3] = omega_base                        # the base spins with the target, about x
     arm_q0 = tuple(joints0.tolist())
+    grasp_point = (sc.target.face_offset, *sc.grasp_point)
+    shape = TargetShape(sc.target, grasp_point, sc.standoff)
     return EpisodeSetup(
         plant=PlantSetup(PlantConfig(sc.servicer, sc.dt, sc.locks), tuple(q0.tolist()),
                          tuple(v0.tolist()), sc.duration),
         target=TargetSetup(
             TargetConfig(geometry=sc.target, position=(sc.target_distance, 0.0, 0.0),
                          angular_velocity=(omega_target, 0.0, 0.0)),
-            grasp_point=(sc.target.face_offset, *sc.grasp_point), standoff=sc.standoff,
-            period=sc.monitor_dt),
+            grasp_point=grasp_point, standoff=sc.standoff, period=sc.monitor_dt),
         navigation=NavigationSetup(
             replace(sc.navigation, servicer_period=sc.dt, target_period=sc.monitor_dt),
             sc.nav_seed),
@@ -162,9 +169,11 @@ def episode_setup(scenario: MotionSyncScenario) -> EpisodeSetup:
                                    setpoint_period=sc.guidance_period),
         guidance=GuidanceSetup(period=sc.guidance_period, model=sc.ctc.model,
                                nominal_joints=tuple(np.deg2rad(Q_M0_DEG).tolist()),
-                               arm_q0=arm_q0),
+                               arm_q0=arm_q0,
+                               safety=SafetySetup(shape=shape)),
         monitor=MonitorSetup(MotionSyncTask.name, sc.thresholds, sc.duration, sc.monitor_dt,
-                             sc.guidance_period, sc.min_singular_value, sc.servicer),
+                             sc.guidance_period, sc.min_singular_value, sc.servicer,
+                             clearance=True, shape=shape),
     )
 
 
