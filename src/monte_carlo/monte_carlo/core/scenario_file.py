@@ -216,15 +216,25 @@ def run_spec(campaign: CampaignSpec, index: int, **how: Any) -> RunSpec:
 
 
 def merge(fixed: Mapping[str, Any], dotted: Mapping[str, Any]) -> dict[str, Any]:
-    """``fixed`` (nested) with each ``a.b.c: value`` of ``dotted`` written into it."""
+    """``fixed`` (nested) with each ``a.b.c: value`` of ``dotted`` written into it; a number
+    names an item of a fixed list (``locks.0.time``: the first lock's time)."""
     merged = copy.deepcopy(dict(fixed))
     for name, value in dotted.items():
         node = merged
         *parents, leaf = name.split('.')
         for depth, key in enumerate(parents):
-            node = node.setdefault(key, {})
-            require(isinstance(node, dict), f'distributions.{name}',
-                    f'{".".join(parents[:depth + 1])} is fixed to a value, not a mapping')
+            where = '.'.join(parents[:depth + 1])
+            if isinstance(node, list):
+                require(key.isdigit() and int(key) < len(node), f'distributions.{name}',
+                        f'{".".join(parents[:depth])} is a fixed list of {len(node)} items; '
+                        f'{key!r} is not the index of one')
+                node = node[int(key)]
+            else:
+                node = node.setdefault(key, {})
+            require(isinstance(node, (dict, list)), f'distributions.{name}',
+                    f'{where} is fixed to a value, not a mapping or a list')
+        require(isinstance(node, dict), f'distributions.{name}',
+                f'{".".join(parents)} is a list: name one of its items')
         node[leaf] = value
     return merged
 

@@ -96,3 +96,33 @@ def test_an_unknown_or_uninstalled_system_is_named(monkeypatch):
     with pytest.raises(ValueError, match="system: 'elsewhere' needs the no_such_package package"):
         get_system('elsewhere')
     assert get_system('motion_sync') is SYSTEM
+
+
+def test_a_random_failure_time_draws_the_lock_time_and_keeps_the_paper_draw():
+    """``locks.0.time`` names the fixed lock's time (issue 14's mid-episode failure): drawn per
+    run in its range, and every other value is the draw of the same seed without it."""
+    random_time = load_campaign('joint_failure_random_time')
+    at_start = load_campaign('joint_failure')
+    times = []
+    for index in range(20):
+        timed = scenario_of(run_spec(random_time, index))
+        plain = scenario_of(run_spec(at_start, index))
+        (lock,) = timed.locks
+        assert lock.joint == 1 and 0.0 <= lock.time <= 210.0
+        times.append(lock.time)
+        assert timed.grasp_point == plain.grasp_point
+        assert timed.joint_offsets_deg == plain.joint_offsets_deg
+    assert max(times) - min(times) > 100.0
+    SYSTEM.validate(random_time)
+
+
+@pytest.mark.parametrize('name, message', [
+    ('locks.1.time', 'distributions.locks.1.time: locks is a fixed list of 1 items'),
+    ('locks.first.time', "'first' is not the index of one"),
+    ('locks.0', 'distributions.locks.0: locks is a list: name one of its items'),
+])
+def test_a_distribution_into_a_fixed_list_names_an_item_of_it(name, message):
+    bad = campaign(fixed={'locks': [{'joint': 1, 'time': 0.0}]},
+                   distributions={name: {'dist': 'uniform', 'low': 0.0, 'high': 1.0}})
+    with pytest.raises(ValueError, match=message.replace('.', r'\.')):
+        SYSTEM.validate(bad)

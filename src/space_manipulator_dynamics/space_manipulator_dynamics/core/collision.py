@@ -227,8 +227,8 @@ class CollisionScene:
         # one pass: each read of a result through the bindings costs a few microseconds
         rows = [(r.min_distance, r.getNearestPoint1(), r.getNearestPoint2(), r.normal)
                 for r in self.geometry_data.distanceResults]
-        distance, point_arm, point_other, normal = (np.array(column) for column in zip(*rows))
-        return Distances(distance, point_arm, point_other, normal)
+        columns = zip(*rows, strict=True)
+        return Distances(*(np.array(column) for column in columns))
 
     def closest(self, q: Vector, obstacle_pose: pin.SE3 | None = None) -> tuple[int, float]:
         """The closest pair's index and signed distance, m, as :meth:`update` finds them.
