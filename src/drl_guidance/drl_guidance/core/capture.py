@@ -21,6 +21,7 @@ from spacegnc_util.core.validation import require_non_negative, require_positive
 from .pair_rates import ClearanceGeometry
 
 Vector = NDArray[np.float64]
+Matrix = NDArray[np.float64]
 
 
 class CaptureGeometry(ClearanceGeometry):
@@ -88,6 +89,18 @@ class ResolvedRateGuidance:
         half = np.asarray(body.size) / 2.0
         outward = local - np.clip(local, -half, half)
         self._normal_t = outward / np.linalg.norm(outward)
+        self._reaction = scenario.base_mode == 'free_floating'
+        self._data = self.geometry.model.createData()
+
+    def _ee_jacobian(self, nav: NavState, full: Matrix) -> Matrix:
+        """(3, 3): the ee velocity per arm rate; free floating, with the base's reaction at
+        zero momentum (the generalised Jacobian, Umetani & Yoshida 1989):
+        ``J* = J_m - J_b M_bb^-1 M_bm``."""
+        if not self._reaction:
+            return full[:, 6:]
+        inertia = pin.crba(self.geometry.model, self._data, nav.q)
+        inertia = np.triu(inertia) + np.triu(inertia, 1).T      # crba may fill one triangle
+        return full[:, 6:] - full[:, :6] @ np.linalg.solve(inertia[:6, :6], inertia[:6, 6:])
 
     def aim(self, nav: NavState, ee: Vector) -> Vector:
         """The point the ee is driven to now (world): the grasp point, or out along the
@@ -107,7 +120,7 @@ class ResolvedRateGuidance:
         speed = float(np.linalg.norm(pull))
         if speed > cfg.max_ee_speed:
             pull *= cfg.max_ee_speed / speed
-        jacobian = state.ee_jacobian
+        jacobian = self._ee_jacobian(nav, state.ee_jacobian)
         ee_velocity = nav.goal_twist[:3] + pull
         rates = jacobian.T @ np.linalg.solve(
             jacobian @ jacobian.T + cfg.damping ** 2 * np.eye(3), ee_velocity)

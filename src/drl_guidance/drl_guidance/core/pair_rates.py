@@ -37,7 +37,9 @@ class PairRates(NamedTuple):
     :param distances: every pair's coal distances.
     :param gradient: (p, n) ``g_k``: d'_k per joint rate.
     :param drift: (p,) ``drift_k``: d'_k at zero joint rates, m/s.
-    :param ee: (3,) ee position, world.  :param ee_jacobian: (3, n) over the arm joints.
+    :param ee: (3,) ee position, world.
+    :param ee_jacobian: (3, nv) ee linear velocity per generalised velocity (the base's twist in
+        the base frame, then the arm joints).
     """
 
     distances: Distances
@@ -107,8 +109,7 @@ class ClearanceGeometry:
         ee_jacobian = pin.computeFrameJacobian(self.model, scene.data, nav.q, self._ee_frame,
                                                pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         ee = pin.updateFramePlacement(self.model, scene.data, self._ee_frame)
-        result = PairRates(distances, gradient, drift, ee.translation.copy(),
-                           ee_jacobian[:3, self._arm])
+        result = PairRates(distances, gradient, drift, ee.translation.copy(), ee_jacobian[:3])
         self._cached = (nav.t, result)
         return result
 

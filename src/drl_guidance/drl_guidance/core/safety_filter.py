@@ -48,7 +48,9 @@ Vector = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class SafetyFilterConfig:
-    """:param margin: m, the clearance every pair keeps.
+    """:param margin: m, the clearance every pair keeps (capture: 1 cm; the 3 cm first chosen
+        stopped the arm on paths that clear the body by 1.4-2.8 cm, 10 of 116 reachable tuning
+        draws of paper 003's cooperative case, seeds no campaign uses).
     :param gamma: 1/s, the barrier's allowed decay rate (below 1 / guidance period, so one
         held command cannot cross the margin in one step at the linearised rate).
     :param activation: m, pairs closer than this get a constraint row.
@@ -57,7 +59,7 @@ class SafetyFilterConfig:
     :param rate_limit: rad/s, every joint's bound.
     """
 
-    margin: float = 0.03
+    margin: float = 0.01
     gamma: float = 1.5
     activation: float = 0.4
     slack_weight: float = 1e3
