@@ -2,8 +2,8 @@
 the coal distances (:mod:`.pair_rates`), and the capture scene it and the safety filter
 (:mod:`.safety_filter`) read.
 
-The scene leaves the base's motion out (free flying it is held; free floating the 1000 kg
-base moves ~2 % of the arm's motion). The goal is the grasp point rigid with the target, with
+The base is held (free flying) or reacts to the arm at zero momentum (free floating: the
+generalised Jacobian, :mod:`.pair_rates`). The goal is the grasp point rigid with the target, with
 the target's axes (standoff 0), so ``oMt = oMg * (I, -grasp_t)``.
 """
 
@@ -21,7 +21,6 @@ from spacegnc_util.core.validation import require_non_negative, require_positive
 from .pair_rates import ClearanceGeometry
 
 Vector = NDArray[np.float64]
-Matrix = NDArray[np.float64]
 
 
 class CaptureGeometry(ClearanceGeometry):
@@ -33,7 +32,8 @@ class CaptureGeometry(ClearanceGeometry):
     def __init__(self, scenario: CaptureScenario) -> None:
         super().__init__(collision_scene(scenario, scenario.ctc.model),
                          scenario.ctc.model.ee_frame,
-                         pin.SE3(np.eye(3), -scenario.grasp_in_target))
+                         pin.SE3(np.eye(3), -scenario.grasp_in_target),
+                         'reacting' if scenario.base_mode == 'free_floating' else 'held')
 
 
 @dataclass(frozen=True)
@@ -89,18 +89,6 @@ class ResolvedRateGuidance:
         half = np.asarray(body.size) / 2.0
         outward = local - np.clip(local, -half, half)
         self._normal_t = outward / np.linalg.norm(outward)
-        self._reaction = scenario.base_mode == 'free_floating'
-        self._data = self.geometry.model.createData()
-
-    def _ee_jacobian(self, nav: NavState, full: Matrix) -> Matrix:
-        """(3, 3): the ee velocity per arm rate; free floating, with the base's reaction at
-        zero momentum (the generalised Jacobian, Umetani & Yoshida 1989):
-        ``J* = J_m - J_b M_bb^-1 M_bm``."""
-        if not self._reaction:
-            return full[:, 6:]
-        inertia = pin.crba(self.geometry.model, self._data, nav.q)
-        inertia = np.triu(inertia) + np.triu(inertia, 1).T      # crba may fill one triangle
-        return full[:, 6:] - full[:, :6] @ np.linalg.solve(inertia[:6, :6], inertia[:6, 6:])
 
     def aim(self, nav: NavState, ee: Vector) -> Vector:
         """The point the ee is driven to now (world): the grasp point, or out along the
@@ -120,7 +108,7 @@ class ResolvedRateGuidance:
         speed = float(np.linalg.norm(pull))
         if speed > cfg.max_ee_speed:
             pull *= cfg.max_ee_speed / speed
-        jacobian = self._ee_jacobian(nav, state.ee_jacobian)
+        jacobian = state.ee_jacobian
         ee_velocity = nav.goal_twist[:3] + pull
         rates = jacobian.T @ np.linalg.solve(
             jacobian @ jacobian.T + cfg.damping ** 2 * np.eye(3), ee_velocity)

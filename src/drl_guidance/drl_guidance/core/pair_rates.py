@@ -8,8 +8,16 @@ shape first), ``n_k`` the unit normal from the arm shape's witness point ``a_k``
     d'_k = n_k . (v(b_k) - v(a_k)) = g_k u + drift_k
     g_k = n_k^T (J_b[:, arm] - J_a[:, arm])     (J_b = 0 for the base box and the target)
     drift_k = n_k . (v_t + w_t x (b_k - r_t))   (the target's motion; 0 for base and links)
-              - n_k . J_a[:, base] v_base       (with ``base_motion``: link-target pairs only;
-                                                 a base twist moves a link and the base alike)
+
+A base twist moves a link and the base (or another link) alike, so along ``n_k`` it changes
+only the link-target pairs, by ``- n_k . J_a[:, base] v_base``. How the base moves (``base``):
+
+* ``held``: not at all (paper 003's free-flying base);
+* ``measured``: at navigation's measured twist, counted in ``drift`` (the 7-DOF servicer's
+  base, held by its controller while it turns with the target);
+* ``reacting``: in reaction to the arm at zero momentum, ``v_base = -M_bb^-1 M_bm u`` (paper
+  003's free-floating base), counted in ``g_k``: ``J_a[:, arm] - J_a[:, base] M_bb^-1 M_bm``
+  (the generalised Jacobian, Umetani & Yoshida 1989), and in the ee Jacobian alike.
 
 The target's pose and twist come from navigation's goal, rigid with the target:
 ``oMt = oMg * gMt`` with ``gMt`` the task's (``target_in_goal``).
@@ -26,9 +34,13 @@ from episode_loop.core.episode_setup import GuidanceSetup
 from episode_loop.core.nav_state import NavState
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.collision import CollisionScene, Distances
+from spacegnc_util.core.validation import require_choice
 
 Vector = NDArray[np.float64]
 Matrix = NDArray[np.float64]
+
+#: How a clearance geometry takes the base's motion (the module docstring).
+BASE_MOTIONS = ('held', 'measured', 'reacting')
 
 
 class PairRates(NamedTuple):
@@ -38,8 +50,8 @@ class PairRates(NamedTuple):
     :param gradient: (p, n) ``g_k``: d'_k per joint rate.
     :param drift: (p,) ``drift_k``: d'_k at zero joint rates, m/s.
     :param ee: (3,) ee position, world.
-    :param ee_jacobian: (3, nv) ee linear velocity per generalised velocity (the base's twist in
-        the base frame, then the arm joints).
+    :param ee_jacobian: (3, n) ee velocity per arm rate (the base's reaction included when it
+        reacts).
     """
 
     distances: Distances
@@ -55,17 +67,18 @@ class ClearanceGeometry:
     :param scene: the arm, its base and the target's shapes (obstacle frame: the target's).
     :param ee_frame: the model's end-effector frame.
     :param target_in_goal: ``gMt``, the target frame in the goal frame.
-    :param base_motion: count the base's measured twist in ``drift`` (the 7-DOF servicer's base
-        turns with the target; paper 003's is held, or moves ~2 % of the arm in reaction).
+    :param base: how the base moves: ``held``, ``measured`` or ``reacting`` (the module's).
     """
 
     def __init__(self, scene: CollisionScene, ee_frame: str, target_in_goal: pin.SE3,
-                 base_motion: bool = False) -> None:
+                 base: str = 'held') -> None:
+        require_choice('base', base, BASE_MOTIONS)
         self.scene = scene
         self.model = scene.model
         self._ee_frame = self.model.getFrameId(ee_frame)
         self._target_in_goal = target_in_goal
-        self._base_motion = base_motion
+        self._base = base
+        self._inertia_data = self.model.createData()
         self._arm = slice(6, self.model.nv)
         self._cached: tuple[float, PairRates] | None = None
         # per pair: the arm shape's joint; the other's (link-link pairs); the target's pairs
@@ -104,14 +117,25 @@ class ClearanceGeometry:
         lever = distances.point_other[target] - nav.goal.translation
         velocity = nav.goal_twist[:3] + np.cross(nav.goal_twist[3:], lever)
         drift[target] = np.einsum('pi,pi->p', normal[target], velocity)
-        if self._base_motion:
-            drift[target] -= moved[target, :6] @ nav.v[:6]
         ee_jacobian = pin.computeFrameJacobian(self.model, scene.data, nav.q, self._ee_frame,
-                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+        ee_arm = ee_jacobian[:, self._arm]
+        if self._base == 'measured':
+            drift[target] -= moved[target, :6] @ nav.v[:6]
+        elif self._base == 'reacting':
+            reaction = self._reaction(nav.q)
+            gradient[target] += moved[target, :6] @ reaction
+            ee_arm = ee_arm - ee_jacobian[:, :6] @ reaction
         ee = pin.updateFramePlacement(self.model, scene.data, self._ee_frame)
-        result = PairRates(distances, gradient, drift, ee.translation.copy(), ee_jacobian[:3])
+        result = PairRates(distances, gradient, drift, ee.translation.copy(), ee_arm)
         self._cached = (nav.t, result)
         return result
+
+    def _reaction(self, q: Vector) -> Matrix:
+        """(6, n) ``M_bb^-1 M_bm``: minus the base twist per arm rate at zero momentum."""
+        inertia = pin.crba(self.model, self._inertia_data, q)
+        inertia = np.triu(inertia) + np.triu(inertia, 1).T      # crba may fill one triangle
+        return np.linalg.solve(inertia[:6, :6], inertia[:6, 6:])
 
     def _point_rows(self, normal: Matrix, joints: list[int], points: Matrix) -> Matrix:
         """(p, nv): ``n_k . v(point_k)`` per generalised velocity, ``point_k`` rigid with joint
@@ -131,4 +155,4 @@ def target_clearance(setup: GuidanceSetup) -> ClearanceGeometry:
     (:func:`episode_loop.core.clearance.target_scene`), the base's turning counted."""
     shape = setup.safety.shape
     return ClearanceGeometry(target_scene(setup.model, shape), setup.model.ee_frame,
-                             target_in_goal(shape), base_motion=True)
+                             target_in_goal(shape), base='measured')

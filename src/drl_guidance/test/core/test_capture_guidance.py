@@ -51,6 +51,34 @@ def test_distance_rates_match_finite_differences():
     np.testing.assert_allclose((later - state.distances.distance) / h, predicted, atol=2e-4)
 
 
+def test_free_floating_rates_count_the_base_reaction():
+    """Free floating, the base moves ``-M_bb^-1 M_bm u`` with the arm (zero momentum): the
+    link-target distances and the ee move as the generalised Jacobian says."""
+    scenario = paper_case('cooperative_floating')
+    sim = CaptureSim(scenario)
+    for _ in range(15):
+        sim.step(np.array([-0.3, -0.4, 0.3]))
+    nav = sim.nav_state()
+    geometry = CaptureGeometry(scenario)
+    state = geometry.at(nav)
+    rates = np.array([0.2, -0.3, 0.1])
+    model, data = geometry.model, geometry.model.createData()
+    inertia = pin.crba(model, data, nav.q)
+    inertia = np.triu(inertia) + np.triu(inertia, 1).T
+    base = -np.linalg.solve(inertia[:6, :6], inertia[:6, 6:] @ rates)
+    assert np.linalg.norm(base) > 1e-3                    # the base does react
+    h = 1e-6
+    q = pin.integrate(model, nav.q, h * np.concatenate((base, rates)))
+    geometry.forget()
+    later = geometry.at(NavState(nav.t + h, q, nav.v, nav.goal, nav.goal_twist))
+    on_target = [k for k, (_, other) in enumerate(geometry.scene.pairs)
+                 if other in ('body', 'array')]
+    np.testing.assert_allclose(
+        ((later.distances.distance - state.distances.distance) / h)[on_target],
+        (state.gradient @ rates)[on_target], atol=2e-4)
+    np.testing.assert_allclose((later.ee - state.ee) / h, state.ee_jacobian @ rates, atol=2e-4)
+
+
 def test_the_filter_passes_a_safe_command_unchanged():
     scenario = paper_case('cooperative_flying')
     sim = CaptureSim(scenario)
