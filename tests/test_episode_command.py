@@ -34,3 +34,21 @@ def test_bad_input_exits_2_naming_the_field(capsys):
 def test_a_duration_off_the_guidance_period_exits_2_naming_it(capsys):
     assert main(['episode', '--duration', '20', '--out', '/tmp/unused']) == 2
     assert 'duration: must be a whole number of guidance periods' in capsys.readouterr().err
+
+
+def test_the_safety_filter_behind_the_law_and_the_clearance_it_keeps(tmp_path, capsys):
+    """``--guidance classical+filter`` with the goal on the target's face: the filter holds the
+    ee capsule 3 cm off the body (without it, 6 cm inside), and the episode says so."""
+    common = ['episode', '--set', 'standoff=0.0', '--duration', '30', '--out', str(tmp_path)]
+    assert main([*common, '--guidance', 'classical+filter']) == 1
+    printed = capsys.readouterr().out
+    assert 'smallest clearance 0.030 m (link7-body)' in printed
+    assert 'safety filter: changed' in printed and 'slack 0 times' in printed
+    assert main([*common, '--guidance', 'classical']) == 1
+    assert 'm (link7-body): CONTACT' in capsys.readouterr().out
+
+
+def test_the_filter_is_refused_for_post_grasp(capsys):
+    assert main(['episode', 'post_grasp', '--guidance', 'classical+filter', '--duration', '30',
+                 '--out', '/tmp/unused']) == 2
+    assert 'guidance: the safety filter keeps the arm off the target' in capsys.readouterr().err

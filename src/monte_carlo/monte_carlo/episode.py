@@ -167,9 +167,7 @@ def episode(args: argparse.Namespace) -> int:
     print(f'{result.t[-1]:.1f} s simulated in {wall:.2f} s wall '
           f'({result.t[-1] / wall:.0f}x real time); smallest GJM singular value '
           f'{result.min_singular_value:.3f}')
-    if math.isfinite(result.min_clearance):
-        print(f'smallest clearance {result.min_clearance:.3f} m ({result.closest_pair})'
-              + (': CONTACT' if result.min_clearance < 0.0 else ''))
+    print_clearance(result.min_clearance, result.closest_pair)
     if isinstance(law, FilteredGuidance):
         print(f'safety filter: {law.filter.stats}')
     if verdict.success:
@@ -214,11 +212,19 @@ def launch(args: argparse.Namespace) -> int:
     else:
         print(f'verdict: FAILURE ({result["cause"]}): longest stay '
               f'{result["longest_inside"]:.1f} s')
+    print_clearance(result.get('min_clearance', math.inf), result.get('closest_pair', ''))
     if result.get('failures'):
         print(f'joint failures the monitor saw (joint@s): {result["failures"]}')
     if outcome.lost:
         print(f'lost a node: {outcome.cause}; see the node logs in {out}')
     return outcome.exit_code
+
+
+def print_clearance(distance: float, pair: str) -> None:
+    """The arm's smallest clearance to the target and its base, where it was measured."""
+    if math.isfinite(distance):
+        print(f'smallest clearance {distance:.3f} m ({pair})'
+              + (': CONTACT' if distance < 0.0 else ''))
 
 
 def simulated_time(result: dict) -> float:
