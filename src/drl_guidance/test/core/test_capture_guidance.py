@@ -28,15 +28,24 @@ def swing_down(nav: NavState) -> np.ndarray:
     return np.array([0.0, -0.5 if nav.t < 2.5 else 0.0, 0.0])
 
 
-def test_distance_rates_match_finite_differences():
-    scenario = paper_case('noncooperative_flying')
+#: The joint rates whose distance rates the finite-difference tests check.
+RATES = np.array([0.2, -0.3, 0.1])
+
+
+def moving_state(case: str, steps: int):
+    """A paper case's navigation state after ``steps`` steps, its geometry and their read."""
+    scenario = paper_case(case)
     sim = CaptureSim(scenario)
-    for _ in range(30):
+    for _ in range(steps):
         sim.step(np.array([-0.3, -0.4, 0.3]))
     nav = sim.nav_state()
     geometry = CaptureGeometry(scenario)
-    state = geometry.at(nav)
-    rates = np.array([0.2, -0.3, 0.1])
+    return nav, geometry, geometry.at(nav)
+
+
+def test_distance_rates_match_finite_differences():
+    nav, geometry, state = moving_state('noncooperative_flying', 30)
+    rates = RATES
     h = 1e-6
     # joints moved by h * rates, the target moved by h along its twist
     q = nav.q.copy()
@@ -54,14 +63,8 @@ def test_distance_rates_match_finite_differences():
 def test_free_floating_rates_count_the_base_reaction():
     """Free floating, the base moves ``-M_bb^-1 M_bm u`` with the arm (zero momentum): the
     link-target distances and the ee move as the generalised Jacobian says."""
-    scenario = paper_case('cooperative_floating')
-    sim = CaptureSim(scenario)
-    for _ in range(15):
-        sim.step(np.array([-0.3, -0.4, 0.3]))
-    nav = sim.nav_state()
-    geometry = CaptureGeometry(scenario)
-    state = geometry.at(nav)
-    rates = np.array([0.2, -0.3, 0.1])
+    nav, geometry, state = moving_state('cooperative_floating', 15)
+    rates = RATES
     model, data = geometry.model, geometry.model.createData()
     inertia = pin.crba(model, data, nav.q)
     inertia = np.triu(inertia) + np.triu(inertia, 1).T
