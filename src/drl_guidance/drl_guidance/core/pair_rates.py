@@ -78,7 +78,7 @@ class ClearanceGeometry:
         self._ee_frame = self.model.getFrameId(ee_frame)
         self._target_in_goal = target_in_goal
         self._base = base
-        self._inertia_data = self.model.createData()
+        self._inertia_data = self.model.createData() if base == 'reacting' else None
         self._arm = slice(6, self.model.nv)
         self._cached: tuple[float, PairRates] | None = None
         # per pair: the arm shape's joint; the other's (link-link pairs); the target's pairs
@@ -86,8 +86,7 @@ class ClearanceGeometry:
         self._arm_joint = [joints[arm] for arm, _ in scene.pairs]
         self._links = np.array([other in joints for _, other in scene.pairs])
         self._other_joint = [joints[other] for _, other in scene.pairs if other in joints]
-        self._on_target = np.array([other not in joints and other != 'base_link'
-                                    for _, other in scene.pairs])
+        self._on_target = np.array([other in scene.obstacle_names for _, other in scene.pairs])
 
     def target_pose(self, nav: NavState) -> pin.SE3:
         """``oMt`` from navigation's goal."""
@@ -117,8 +116,9 @@ class ClearanceGeometry:
         lever = distances.point_other[target] - nav.goal.translation
         velocity = nav.goal_twist[:3] + np.cross(nav.goal_twist[3:], lever)
         drift[target] = np.einsum('pi,pi->p', normal[target], velocity)
-        ee_jacobian = pin.computeFrameJacobian(self.model, scene.data, nav.q, self._ee_frame,
-                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+        # the scene's update left the joint Jacobians of nav.q in its data
+        ee_jacobian = pin.getFrameJacobian(self.model, scene.data, self._ee_frame,
+                                           pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
         ee_arm = ee_jacobian[:, self._arm]
         if self._base == 'measured':
             drift[target] -= moved[target, :6] @ nav.v[:6]

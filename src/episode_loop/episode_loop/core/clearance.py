@@ -2,7 +2,7 @@
 7-DOF servicer's link capsules and the target's body and panels (issue 15).
 
 One scene serves the monitor (the true servicer, in process and in the ``episode_monitor``
-node) and the safety filter (guidance's model, ``drl_guidance.core.clearance``). The target's
+node) and the safety filter (guidance's model, ``drl_guidance.core.pair_rates``). The target's
 pose comes from the goal, rigid with it: ``oMt = oMee * (tMg * gMee)^-1``, so a node that hears
 the goal needs no other target input. The arm's link-link pairs are left out: the wrist's
 capsules sit 3 cm apart when straight by design; what is checked is the arm against the target

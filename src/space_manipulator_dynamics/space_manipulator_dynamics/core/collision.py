@@ -190,6 +190,7 @@ class CollisionScene:
                     names.append((link, other))
                     self.geometry.addCollisionPair(pin.CollisionPair(gid, other_id))
         self.pairs: tuple[tuple[str, str], ...] = tuple(names)
+        self.obstacle_names: frozenset[str] = frozenset(o.name for o in obstacles)
         self.geometry_data = pin.GeometryData(self.geometry)
 
     def _add_link(self, name: str, objects: list) -> int:
@@ -262,8 +263,7 @@ class CollisionScene:
 
     def check_clear(self, distances: Distances, margin: float = 0.0) -> None:
         """A ValueError naming the first pair closer than ``margin`` (e.g. at episode start)."""
-        obstacles = {self.geometry.geometryObjects[gid].name for gid in self._obstacle_ids}
         for (arm, other), d in zip(self.pairs, distances.distance, strict=True):
-            field = f'obstacles.{other}' if other in obstacles else 'arm_q0'
+            field = f'obstacles.{other}' if other in self.obstacle_names else 'arm_q0'
             require(d >= margin, field, f'{other} is {d:.3f} m from {arm} at the start '
                     f'(must be >= {margin} m clear of the arm)')
