@@ -248,13 +248,18 @@ def test_mcap_reads_the_recording_ros2msg_schemas_and_cdr_with_the_publishers_qo
             assert (offer['reliability'], offer['durability']) == ('reliable', 'transient_local')
         xs = [d.pose.pose.position.x for _, c, _, d in reader.iter_decoded_messages()
               if c.topic == '/servicer/base/odom']
+        statistics = summary.statistics
     assert xs == [float(i) for i in range(N)]
     meta = yaml.safe_load((recorded / 'metadata.yaml').read_text())
     meta = meta['rosbag2_bagfile_information']
     assert (meta['version'], meta['storage_identifier'], meta['message_count']) == (9, 'mcap',
                                                                                     3 * N)
     assert meta['relative_file_paths'] == ['episode_0.mcap']
-    assert 1.5e9 < meta['duration']['nanoseconds'] < 10e9
+    # the bag's span, as its messages' receive times give it: about the publisher's (N - 1)
+    # sleeps of 10 ms (shorter when its first messages queue); no upper bound, which would
+    # time the machine, not the recorder (a stalled publisher once made it 25 s)
+    span = statistics.message_end_time - statistics.message_start_time
+    assert meta['duration']['nanoseconds'] == span > 1.5e9
     assert {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
             for t in meta['topics_with_message_count']} == {
         topic: (kind, N) for topic, kind in TOPICS.items()}
