@@ -1,4 +1,4 @@
-// The control tick's two kernels, compiled: one Python call each a tick.
+// The control tick's kernels, compiled: one Python call each.
 //
 // AbaStepper: the plant's RKMK4 step, the same as
 // space_manipulator_dynamics.core.integrator.LieGroupRK4.step (the reference, kept in Python)
@@ -8,7 +8,9 @@
 // the Python reference): the tracking error, the PD-corrected acceleration, one RNEA, the
 // actuator limits. In Python the numpy calls around the Pinocchio calls cost twice the calls
 // themselves (each on a 13-vector is ~0.3 us against ~10 ns of arithmetic); here they are
-// loops on doubles.
+// loops on doubles. GjmSingularValues: ServicerModel.gjm_singular_values, the GJM's conditioning
+// that the monitor and the environments read every guidance step (CRBA, the ee Jacobian, a 6 x 6
+// solve, an SVD: in numpy mostly its linalg wrappers).
 //
 // Written against CPython's C API (no binding library: two types, one method each, buffers in
 // and out) and Pinocchio's C++ headers, the same version as the pin wheel. A model arrives as
@@ -17,16 +19,21 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/serialization.hpp>
+
+#include <Eigen/SVD>
 
 namespace {
 
@@ -168,6 +175,36 @@ struct CtcKernel {
   }
 };
 
+
+// The singular values, descending, of the GJM J_m - J_b H_b^-1 H_bm (ee Jacobian in world
+// axes; H from CRBA's upper triangle): ServicerModel.gjm_singular_values.
+struct GjmKernel {
+  pinocchio::Model model;
+  std::unique_ptr<pinocchio::Data> data;
+  pinocchio::FrameIndex frame = 0;
+  Eigen::Index arm_start = 0, n_arm = 0;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;
+
+  explicit GjmKernel(const std::string & text) {
+    model.loadFromString(text);
+    data = std::make_unique<pinocchio::Data>(model);
+    jacobian.setZero(6, model.nv);
+  }
+
+  void singular_values(const ConstMapVector & q, MapVector out) {
+    jacobian.setZero();
+    pinocchio::computeFrameJacobian(model, *data, q, frame, pinocchio::LOCAL_WORLD_ALIGNED,
+                                    jacobian);
+    pinocchio::crba(model, *data, q);
+    const Eigen::Matrix<double, 6, 6> base = data->M.topLeftCorner<6, 6>()
+                                                 .selfadjointView<Eigen::Upper>();
+    const Eigen::MatrixXd coupling =
+        base.partialPivLu().solve(data->M.block(0, arm_start, 6, n_arm));
+    const Eigen::MatrixXd gjm =
+        jacobian.middleCols(arm_start, n_arm) - jacobian.leftCols<6>() * coupling;
+    out = Eigen::JacobiSVD<Eigen::MatrixXd>(gjm).singularValues();
+  }
+};
 
 // The buffers of one call, each argument a C-contiguous float64 buffer of its size; released
 // when the call returns.
@@ -316,6 +353,49 @@ PyObject * ctc_compute(CtcObject * self, PyObject * const * args, Py_ssize_t nar
   Py_RETURN_NONE;
 }
 
+using GjmObject = KernelObject<GjmKernel>;
+
+int gjm_init(GjmObject * self, PyObject * args, PyObject *) {
+  PyObject * text;
+  Py_ssize_t frame, arm_start, n_arm;
+  if (!PyArg_ParseTuple(args, "Unnn", &text, &frame, &arm_start, &n_arm)) return -1;
+  PyObject * text_only = PyTuple_Pack(1, text);
+  if (text_only == nullptr) return -1;
+  delete self->kernel;
+  self->kernel = build<GjmKernel>(text_only, "gjm");
+  Py_DECREF(text_only);
+  if (self->kernel == nullptr) return -1;
+  GjmKernel & kernel = *self->kernel;
+  if (frame < 0 || frame >= static_cast<Py_ssize_t>(kernel.model.nframes) || arm_start < 6 ||
+      n_arm < 1 || arm_start + n_arm > kernel.model.nv) {
+    PyErr_Format(PyExc_ValueError, "gjm: frame %zd, arm [%zd, %zd) do not fit the model "
+                 "(%d frames, nv %d)", frame, arm_start, arm_start + n_arm,
+                 kernel.model.nframes, kernel.model.nv);
+    delete self->kernel;
+    self->kernel = nullptr;
+    return -1;
+  }
+  kernel.frame = static_cast<pinocchio::FrameIndex>(frame);
+  kernel.arm_start = arm_start;
+  kernel.n_arm = n_arm;
+  return 0;
+}
+
+PyObject * gjm_singular_values(GjmObject * self, PyObject * const * args, Py_ssize_t nargs) {
+  if (self->kernel == nullptr || nargs != 2) {
+    PyErr_SetString(PyExc_TypeError, "singular_values(q, out) of an initialised "
+                    "GjmSingularValues");
+    return nullptr;
+  }
+  GjmKernel & kernel = *self->kernel;
+  Buffers b;
+  if (!b.add(args[0], kernel.model.nq, "q") ||
+      !b.add(args[1], std::min<Eigen::Index>(6, kernel.n_arm), "out", true))
+    return nullptr;
+  kernel.singular_values(b.in(0), b.out(1));
+  Py_RETURN_NONE;
+}
+
 PyMethodDef stepper_methods[] = {
     {"step", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(stepper_step)),
      METH_FASTCALL,
@@ -330,8 +410,16 @@ PyMethodDef ctc_methods[] = {
      "acceleration_ref, tau_out): the clipped computed torque, into tau_out"},
     {nullptr, nullptr, 0, nullptr}};
 
+PyMethodDef gjm_methods[] = {
+    {"singular_values",
+     reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(gjm_singular_values)),
+     METH_FASTCALL,
+     "singular_values(q, out): the GJM's min(6, n_arm) singular values, descending, into out"},
+    {nullptr, nullptr, 0, nullptr}};
+
 PyTypeObject StepperType = {PyVarObject_HEAD_INIT(nullptr, 0)};
 PyTypeObject CtcType = {PyVarObject_HEAD_INIT(nullptr, 0)};
+PyTypeObject GjmType = {PyVarObject_HEAD_INIT(nullptr, 0)};
 
 PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_tick",
                           "The control tick's compiled kernels (see integrator.py, "
@@ -361,12 +449,17 @@ PyMODINIT_FUNC PyInit__tick() {
       !ready<CtcKernel>(CtcType, "space_manipulator_dynamics.core._tick.ComputedTorque",
                         "ComputedTorque(model_text, kp, kd, limit): the computed-torque law "
                         "on the model serialised in model_text, gains and limits (nv,)",
-                        reinterpret_cast<initproc>(ctc_init), ctc_methods))
+                        reinterpret_cast<initproc>(ctc_init), ctc_methods) ||
+      !ready<GjmKernel>(GjmType, "space_manipulator_dynamics.core._tick.GjmSingularValues",
+                        "GjmSingularValues(model_text, ee_frame, arm_start, n_arm): the GJM's "
+                        "singular values of the model serialised in model_text",
+                        reinterpret_cast<initproc>(gjm_init), gjm_methods))
     return nullptr;
   PyObject * module = PyModule_Create(&module_def);
   if (module == nullptr) return nullptr;
   for (auto [name, type] : {std::pair{"AbaStepper", &StepperType},
-                            std::pair{"ComputedTorque", &CtcType}}) {
+                            std::pair{"ComputedTorque", &CtcType},
+                            std::pair{"GjmSingularValues", &GjmType}}) {
     Py_INCREF(type);
     if (PyModule_AddObject(module, name, reinterpret_cast<PyObject *>(type)) < 0) {
       Py_DECREF(type);
