@@ -7,11 +7,11 @@ Prints, as medians over ``--repeats`` runs, each figure beside the Pinocchio tim
 - the whole episode (guidance, target, monitor and GJM included) against every Pinocchio call
   of the episode (ABA, RNEA, CRBA, Coriolis, Jacobians, kinematics, integrate): the floor.
 
-The tick's Pinocchio calls run inside its compiled kernels (``space_manipulator_dynamics.core.
-kernels``), where Python cannot time them; the floor therefore comes from a second,
-instrumented run of the same episode with the kernels swapped for their Python references
-(the same calls on the same inputs), each call timed; what the timer adds inside its own
-window is measured on an empty call and subtracted. A third run times the episode on those
+The tick's Pinocchio calls (and the GJM's) run inside compiled kernels
+(``space_manipulator_dynamics.core.kernels``), where Python cannot time them; the floor comes
+from a second, instrumented run of the same episode with the kernels swapped for their Python
+references (the same calls on the same inputs), each call timed; what the timer adds inside
+its own window is measured on an empty call and subtracted. A third run times the episode on those
 references: the Python path, the "before" of the kernels, in the same conditions. The machine
 is shared, so every figure is robust to being descheduled: ticks and calls are medians of
 their own samples (a preempted 50 us tick would otherwise weigh milliseconds), the episode is
@@ -45,6 +45,7 @@ from episode_loop.tasks.motion_sync import (
 )
 from machine import describe
 from space_manipulator_dynamics.core.integrator import LieGroupRK4
+from space_manipulator_dynamics.core.model import ServicerModel
 
 TIMED = ('aba', 'rnea', 'crba', 'computeCoriolisMatrix', 'computeFrameJacobian',
          'computeMinverse', 'forwardKinematics', 'updateFramePlacement', 'integrate')
@@ -52,9 +53,10 @@ TIMED = ('aba', 'rnea', 'crba', 'computeCoriolisMatrix', 'computeFrameJacobian',
 
 @contextmanager
 def python_references() -> Iterator[None]:
-    """The tick's compiled kernels swapped for their Python references: the plant's and the
-    target's RKMK4 (``LieGroupRK4.step`` with ``pin.aba``, looked up at each call so that a
-    timer on it sees it) and the computed-torque law (``compute_reference``)."""
+    """The compiled kernels swapped for their Python references: the plant's and the target's
+    RKMK4 (``LieGroupRK4.step`` with ``pin.aba``, looked up at each call so that a timer on it
+    sees it), the computed-torque law (``compute_reference``) and the GJM's singular values
+    (numpy's SVD of ``generalized_jacobian``)."""
     data: dict[int, pin.Data] = {}
 
     def step_aba(self: LieGroupRK4, q, v, dt, tau):
@@ -64,13 +66,19 @@ def python_references() -> Iterator[None]:
         q, v = self.step(q, v, dt, lambda q_, v_: pin.aba(self._model, work, q_, v_, tau))
         return q, v, True
 
-    originals = LieGroupRK4.step_aba, ComputedTorqueController.compute
+    def gjm_singular_values(self: ServicerModel, q):
+        return np.linalg.svd(self.generalized_jacobian(q), compute_uv=False)
+
+    originals = (LieGroupRK4.step_aba, ComputedTorqueController.compute,
+                 ServicerModel.gjm_singular_values)
     LieGroupRK4.step_aba = step_aba
     ComputedTorqueController.compute = ComputedTorqueController.compute_reference
+    ServicerModel.gjm_singular_values = gjm_singular_values
     try:
         yield
     finally:
-        LieGroupRK4.step_aba, ComputedTorqueController.compute = originals
+        (LieGroupRK4.step_aba, ComputedTorqueController.compute,
+         ServicerModel.gjm_singular_values) = originals
 
 
 def episode(scenario: MotionSyncScenario, compiled: bool = True) -> tuple[float, float]:

@@ -51,12 +51,25 @@ NODE_RE = re.compile(r'/lib/\w+/(\w+) --ros-args')
 RUN_RE = re.compile(r'run_(\d{5})')
 
 
+def ancestors() -> set[int]:
+    """This process and those above it: their command lines hold ``--out`` too."""
+    pids, pid = set(), os.getpid()
+    while pid > 1:
+        pids.add(pid)
+        try:
+            pid = int(Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            break
+    return pids
+
+
 def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
-    """``pid -> (node name or 'worker', run index or None, RSS kB)`` of every live process whose
-    command line mentions ``out`` (the campaign, its workers and their graphs' nodes)."""
-    found = {}
+    """``pid -> (node name or 'campaign', run index or None, RSS kB)`` of every live process
+    whose command line mentions ``out`` (the campaign, its workers and their graphs' nodes), the
+    soak itself and its parents left out."""
+    found, own = {}, ancestors()
     for entry in os.scandir('/proc'):
-        if not entry.name.isdigit():
+        if not entry.name.isdigit() or int(entry.name) in own:
             continue
         try:
             cmdline = Path(entry.path, 'cmdline').read_bytes().replace(b'\0', b' ').decode()
@@ -72,6 +85,13 @@ def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
                                   int(run.group(1)) if run else None,
                                   int(rss.group(1)) if rss else 0)
     return found
+
+
+def command_line(pid: int) -> str:
+    try:
+        return Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ').decode()[:300]
+    except OSError:
+        return '(gone)'
 
 
 def sample(out: Path, seen: Seen, stop: threading.Event) -> None:
@@ -167,6 +187,8 @@ def main(argv: list[str] | None = None) -> int:
     left = campaign_processes(out)
     if left:
         failures.append(f'{len(left)} processes left: {sorted(set(v[0] for v in left.values()))}')
+        for pid in left:
+            print(f'left: pid {pid}: {command_line(pid)}')
     left_shm = shm_left(seen.shm)
     if left_shm:
         failures.append(f'{len(left_shm)} shared-memory files of its nodes left: {left_shm[:4]}')

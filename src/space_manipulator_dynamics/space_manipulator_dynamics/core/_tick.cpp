@@ -260,14 +260,14 @@ class Buffers {
   int held_ = 0;
 };
 
-// The model of a kernel from its constructor's text argument, or a Python error.
+// A kernel on the model serialised in `text` (a str), or nullptr with a Python error.
 template <typename K>
-K * build(PyObject * args, const char * what) {
-  const char * text = nullptr;
+K * build(PyObject * text, const char * what) {
   Py_ssize_t length = 0;
-  if (!PyArg_ParseTuple(args, "s#", &text, &length)) return nullptr;
+  const char * chars = PyUnicode_AsUTF8AndSize(text, &length);
+  if (chars == nullptr) return nullptr;
   try {
-    return new K(std::string(text, static_cast<size_t>(length)));
+    return new K(std::string(chars, static_cast<size_t>(length)));
   } catch (const std::exception & error) {
     PyErr_Format(PyExc_ValueError, "%s: cannot build the compiled kernel: %s", what,
                  error.what());
@@ -291,8 +291,10 @@ using StepperObject = KernelObject<AbaKernel>;
 using CtcObject = KernelObject<CtcKernel>;
 
 int stepper_init(StepperObject * self, PyObject * args, PyObject *) {
+  PyObject * text;
+  if (!PyArg_ParseTuple(args, "U", &text)) return -1;
   delete self->kernel;
-  self->kernel = build<AbaKernel>(args, "integrator");
+  self->kernel = build<AbaKernel>(text, "integrator");
   return self->kernel != nullptr ? 0 : -1;
 }
 
@@ -316,11 +318,8 @@ PyObject * stepper_step(StepperObject * self, PyObject * const * args, Py_ssize_
 int ctc_init(CtcObject * self, PyObject * args, PyObject *) {
   PyObject *text, *kp, *kd, *limit;
   if (!PyArg_ParseTuple(args, "UOOO", &text, &kp, &kd, &limit)) return -1;
-  PyObject * text_only = PyTuple_Pack(1, text);
-  if (text_only == nullptr) return -1;
   delete self->kernel;
-  self->kernel = build<CtcKernel>(text_only, "ctc");
-  Py_DECREF(text_only);
+  self->kernel = build<CtcKernel>(text, "ctc");
   if (self->kernel == nullptr) return -1;
   CtcKernel & kernel = *self->kernel;
   const Eigen::Index nv = kernel.model.nv;
@@ -359,11 +358,8 @@ int gjm_init(GjmObject * self, PyObject * args, PyObject *) {
   PyObject * text;
   Py_ssize_t frame, arm_start, n_arm;
   if (!PyArg_ParseTuple(args, "Unnn", &text, &frame, &arm_start, &n_arm)) return -1;
-  PyObject * text_only = PyTuple_Pack(1, text);
-  if (text_only == nullptr) return -1;
   delete self->kernel;
-  self->kernel = build<GjmKernel>(text_only, "gjm");
-  Py_DECREF(text_only);
+  self->kernel = build<GjmKernel>(text, "gjm");
   if (self->kernel == nullptr) return -1;
   GjmKernel & kernel = *self->kernel;
   if (frame < 0 || frame >= static_cast<Py_ssize_t>(kernel.model.nframes) || arm_start < 6 ||
@@ -396,26 +392,29 @@ PyObject * gjm_singular_values(GjmObject * self, PyObject * const * args, Py_ssi
   Py_RETURN_NONE;
 }
 
+// A METH_FASTCALL method entry; the sentinel that ends a table.
+template <typename F>
+PyMethodDef fastcall(const char * name, F function, const char * doc) {
+  return {name, reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(function)),
+          METH_FASTCALL, doc};
+}
+constexpr PyMethodDef END = {nullptr, nullptr, 0, nullptr};
+
 PyMethodDef stepper_methods[] = {
-    {"step", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(stepper_step)),
-     METH_FASTCALL,
-     "step(q, v, tau, dt, q_out, v_out) -> finite: one RKMK4 step with ABA accelerations, "
-     "into the out buffers; whether the new state is finite"},
-    {nullptr, nullptr, 0, nullptr}};
-
+    fastcall("step", stepper_step,
+             "step(q, v, tau, dt, q_out, v_out) -> finite: one RKMK4 step with ABA "
+             "accelerations, into the out buffers; whether the new state is finite"),
+    END};
 PyMethodDef ctc_methods[] = {
-    {"compute", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(ctc_compute)),
-     METH_FASTCALL,
-     "compute(q, v, r_ref, rotation_ref, twist_ref, twist_rate_ref, q_ref, rate_ref, "
-     "acceleration_ref, tau_out): the clipped computed torque, into tau_out"},
-    {nullptr, nullptr, 0, nullptr}};
-
+    fastcall("compute", ctc_compute,
+             "compute(q, v, r_ref, rotation_ref, twist_ref, twist_rate_ref, q_ref, rate_ref, "
+             "acceleration_ref, tau_out): the clipped computed torque, into tau_out"),
+    END};
 PyMethodDef gjm_methods[] = {
-    {"singular_values",
-     reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(gjm_singular_values)),
-     METH_FASTCALL,
-     "singular_values(q, out): the GJM's min(6, n_arm) singular values, descending, into out"},
-    {nullptr, nullptr, 0, nullptr}};
+    fastcall("singular_values", gjm_singular_values,
+             "singular_values(q, out): the GJM's min(6, n_arm) singular values, descending, "
+             "into out"),
+    END};
 
 PyTypeObject StepperType = {PyVarObject_HEAD_INIT(nullptr, 0)};
 PyTypeObject CtcType = {PyVarObject_HEAD_INIT(nullptr, 0)};
