@@ -135,7 +135,10 @@ ATTACKS = {attack.__name__: attack for attack in (efforts_1e30, future_setpoints
 
 @pytest.fixture
 def scenario() -> MotionSyncScenario:
-    return near_goal(duration=12.0, thresholds=Thresholds(hold_time=1.0))
+    # 30 s: the lockstep graph runs 4-5x real time, and the 5 000 set-points' 0.75 s, their
+    # acknowledgements and the counts' next status must all fit before the episode ends (12 s
+    # ended first in 3 of 5 runs once the tick was compiled, in 1 of 5 before).
+    return near_goal(duration=30.0, thresholds=Thresholds(hold_time=1.0))
 
 
 @pytest.mark.parametrize('attack', ATTACKS)
@@ -163,6 +166,6 @@ def test_hostile_messages_are_rejected_counted_and_change_nothing(attack, scenar
     print(f'\n{attack}: sent {hostile.sent}, {target} rejected.untrusted '
           f'{counts[target]["rejected.untrusted"]}; counts {counts}')
     assert counts[target]['rejected.untrusted'] >= hostile.sent
-    assert_same_episode(outcome, reference, samples=120)
+    assert_same_episode(outcome, reference, samples=300)
     log = (tmp_path / f'{target}.log').read_text(errors='replace')
     assert len(re.findall(r'rejecting \S+ messages \(untrusted\)', log)) == 1, log[-3000:]
