@@ -7,15 +7,11 @@ Prints, as medians over ``--repeats`` runs, each figure beside the Pinocchio tim
 - the whole episode (guidance, target, monitor and GJM included) against every Pinocchio call
   of the episode (ABA, RNEA, CRBA, Coriolis, Jacobians, kinematics, integrate): the floor.
 
-The tick's Pinocchio calls (and the GJM's) run inside compiled kernels
-(``space_manipulator_dynamics.core.kernels``), where Python cannot time them; the floor comes
-from a second, instrumented run of the same episode with the kernels swapped for their Python
-references (the same calls on the same inputs), each call timed; what the timer adds inside
-its own window is measured on an empty call and subtracted. A third run times the episode on those
-references: the Python path, the "before" of the kernels, in the same conditions. The machine
-is shared, so every figure is robust to being descheduled: ticks and calls are medians of
-their own samples (a preempted 50 us tick would otherwise weigh milliseconds), the episode is
-the thread's CPU time. Ratios pair a timed run with the instrumented run beside it.
+The Pinocchio time comes from a second, instrumented run of the same episode that times each
+call; what the timer adds inside its own window is measured on an empty call and subtracted.
+The machine is shared, so every figure is robust to being descheduled: ticks and calls are
+medians of their own samples (a preempted 50 us tick would otherwise weigh milliseconds), the
+episode is the thread's CPU time. Ratios pair a timed run with the instrumented run beside it.
 
     source ros2_ws/install/setup.bash && .venv/bin/python benchmarks/sim_throughput.py
 """
@@ -27,13 +23,11 @@ import os
 import statistics
 import time
 from collections import defaultdict
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager, nullcontext
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
-from ctc_controller.core.ctc import ComputedTorqueController
 from drl_guidance.core.classical import DlsGuidance
 from episode_loop.core.loop import EpisodeSim
 from episode_loop.core.run import run_episode
@@ -44,46 +38,13 @@ from episode_loop.tasks.motion_sync import (
     sample_scenario,
 )
 from machine import describe
-from space_manipulator_dynamics.core.integrator import LieGroupRK4
-from space_manipulator_dynamics.core.model import ServicerModel
 
 TIMED = ('aba', 'rnea', 'crba', 'computeCoriolisMatrix', 'computeFrameJacobian',
          'computeMinverse', 'forwardKinematics', 'updateFramePlacement', 'integrate')
 
 
-@contextmanager
-def python_references() -> Iterator[None]:
-    """The compiled kernels swapped for their Python references: the plant's and the target's
-    RKMK4 (``LieGroupRK4.step`` with ``pin.aba``, looked up at each call so that a timer on it
-    sees it), the computed-torque law (``compute_reference``) and the GJM's singular values
-    (numpy's SVD of ``generalized_jacobian``)."""
-    data: dict[int, pin.Data] = {}
-
-    def step_aba(self: LieGroupRK4, q, v, dt, tau):
-        work = data.get(id(self))
-        if work is None:
-            work = data[id(self)] = self._model.createData()
-        q, v = self.step(q, v, dt, lambda q_, v_: pin.aba(self._model, work, q_, v_, tau))
-        return q, v, True
-
-    def gjm_singular_values(self: ServicerModel, q):
-        return np.linalg.svd(self.generalized_jacobian(q), compute_uv=False)
-
-    originals = (LieGroupRK4.step_aba, ComputedTorqueController.compute,
-                 ServicerModel.gjm_singular_values)
-    LieGroupRK4.step_aba = step_aba
-    ComputedTorqueController.compute = ComputedTorqueController.compute_reference
-    ServicerModel.gjm_singular_values = gjm_singular_values
-    try:
-        yield
-    finally:
-        (LieGroupRK4.step_aba, ComputedTorqueController.compute,
-         ServicerModel.gjm_singular_values) = originals
-
-
-def episode(scenario: MotionSyncScenario, compiled: bool = True) -> tuple[float, float]:
-    """CPU seconds of one episode, and the median seconds of its ticks (``compiled``: False
-    runs the Python references)."""
+def episode(scenario: MotionSyncScenario) -> tuple[float, float]:
+    """CPU seconds of one episode, and the median seconds of its ticks."""
     guidance = DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG))
     tick, ticks = EpisodeSim.tick, []
 
@@ -94,10 +55,9 @@ def episode(scenario: MotionSyncScenario, compiled: bool = True) -> tuple[float,
 
     EpisodeSim.tick = timed_tick
     try:
-        with nullcontext() if compiled else python_references():
-            start = time.thread_time()
-            run_episode(episode_setup(scenario), guidance)
-            cpu = time.thread_time() - start
+        start = time.thread_time()
+        run_episode(episode_setup(scenario), guidance)
+        cpu = time.thread_time() - start
     finally:
         EpisodeSim.tick = tick
     return cpu, statistics.median(ticks)
@@ -133,9 +93,7 @@ def pinocchio_seconds(scenario: MotionSyncScenario, overhead: float) -> tuple[fl
         for name, function in originals.items():
             setattr(pin, name, timed(name, function))
         EpisodeSim.tick = flagged_tick
-        with python_references():
-            run_episode(episode_setup(scenario),
-                        DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
+        run_episode(episode_setup(scenario), DlsGuidance(nominal_joints=np.deg2rad(Q_M0_DEG)))
     finally:
         EpisodeSim.tick = tick
         for name, function in originals.items():
@@ -175,8 +133,7 @@ def calls_per_tick(scenario: MotionSyncScenario) -> str:
     try:
         for name, function in originals.items():
             setattr(pin, name, counted(name, function))
-        with python_references():
-            sim.tick()
+        sim.tick()
     finally:
         for name, function in originals.items():
             setattr(pin, name, function)
@@ -194,11 +151,10 @@ def main() -> None:
     ticks = round(args.duration * scenario.controller_rate_hz)
     episode(replace(scenario, duration=3.0))   # warm-up
     overhead = timer_overhead()
-    runs, floors, references = [], [], []
+    runs, floors = [], []
     for _ in range(args.repeats):              # each timed run beside its instrumented one
         runs.append(episode(scenario))
         floors.append(pinocchio_seconds(scenario, overhead))
-        references.append(episode(scenario, compiled=False))
     cpu = statistics.median(r[0] for r in runs)
     tick = statistics.median(r[1] for r in runs)
     floor = statistics.median(f[0] for f in floors)
@@ -219,13 +175,6 @@ def main() -> None:
     print(f'pinocchio floor      {floor / ticks * us:8.1f} us per tick ({floor:.3f} s of the '
           f'episode) -> episode / floor {episode_ratio:.2f}x')
     print(f'python overhead      {(cpu - floor) / ticks * us:8.1f} us per tick')
-    reference_ratio = statistics.median(r[0] / f[0] for r, f in
-                                        zip(references, floors, strict=True))
-    reference_tick = statistics.median(r[1] / f[1] for r, f in
-                                       zip(references, floors, strict=True))
-    print(f'python references    {statistics.median(r[0] for r in references):8.3f} s   '
-          f"(the kernels' Python paths): tick / its calls {reference_tick:.2f}x, "
-          f'episode / floor {reference_ratio:.2f}x')
     print(f'timer correction     {overhead * 1e9:8.0f} ns per call subtracted')
 
 

@@ -13,8 +13,7 @@ SHELL ["/bin/bash", "-o", "pipefail", "-c"]
 # python3-venv: tools/bootstrap creates the venv with it (Ubuntu 24.04 has no python3.11, so the
 # venv uses the system python3, 3.12; every pin in requirements.lock has a cp312 wheel).
 # python3-dev, cmake, g++: bootstrap builds vendor/tf2_msgs (its Python extension) against the
-# venv's ROS wheels, which have no tf2_msgs, and the plant's compiled RKMK4 step against the pin
-# wheel's headers (space_manipulator_dynamics/core/_rkmk4.cpp).
+# venv's ROS wheels, which have no tf2_msgs.
 RUN apt-get update \
     && apt-get install -y --no-install-recommends python3-venv python3-dev cmake g++ \
     && rm -rf /var/lib/apt/lists/*

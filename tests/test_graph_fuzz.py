@@ -53,9 +53,7 @@ from spacegnc_util.ros.graph_node import GraphNode
 from trajectory_msgs.msg import JointTrajectory
 
 #: The CI sample of each graph: messages a topic, its one flood, the episode's sim seconds.
-#: (60 s for motion sync: at 30 s the compiled tick's faster graph once ended before the
-#: monitor's last counts were in.)
-SAMPLE = {'motion_sync': Options(seed=7, per_topic=200, duration=60.0),
+SAMPLE = {'motion_sync': Options(seed=7, per_topic=200, duration=30.0),
           'docking': Options(seed=7, per_topic=200, duration=400.0)}
 
 

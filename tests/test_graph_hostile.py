@@ -136,8 +136,8 @@ ATTACKS = {attack.__name__: attack for attack in (efforts_1e30, future_setpoints
 @pytest.fixture
 def scenario() -> MotionSyncScenario:
     # 30 s: the lockstep graph runs 4-5x real time, and the 5 000 set-points' 0.75 s, their
-    # acknowledgements and the counts' next status must all fit before the episode ends (12 s
-    # ended first in 3 of 5 runs once the tick was compiled, in 1 of 5 before).
+    # acknowledgements and the counts' next status must all fit before the episode ends (at
+    # 12 s the episode ended first in 1 of 5 runs on an idle machine).
     return near_goal(duration=30.0, thresholds=Thresholds(hold_time=1.0))
 
 

@@ -12,11 +12,6 @@ Errors: arm ``e = q* - q`` (rad); base position ``R_b^T (r* - r)`` and attitude
 ``log3(R_b^T R*)``, both in the base frame like the base twist they drive. Saturation clips each
 axis of the base force and torque and each joint torque to its limit (after the law, so it is a
 real actuator limit: the loop is then no longer exactly linearised).
-
-:meth:`ComputedTorqueController.compute` runs the law compiled (one call a tick,
-``space_manipulator_dynamics.core.kernels.ComputedTorque``), configured here;
-:meth:`~ComputedTorqueController.compute_reference` is the same law in numpy, the reference a
-test holds it to (1e-12).
 """
 
 from __future__ import annotations
@@ -28,7 +23,6 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 from space_manipulator_dynamics.core.config import ServicerConfig
-from space_manipulator_dynamics.core.kernels import ComputedTorque
 from space_manipulator_dynamics.core.model import ServicerModel
 from spacegnc_util.core.validation import require, require_positive
 
@@ -123,8 +117,6 @@ class ComputedTorqueController:
             np.full(3, cfg.max_base_force), np.full(3, cfg.max_base_torque),
             np.minimum(cfg.max_joint_torque, self.servicer.effort_limits)))
         self._lower = -self._limit
-        self._kernel = ComputedTorque(self.servicer.model.saveToString(), self._kp, self._kd,
-                                      self._limit)
         nv = self.servicer.nv
         # Work arrays of compute(): rewritten every call, never handed out (RNEA copies its
         # input; the torque it returns is the call's own array).
@@ -153,15 +145,7 @@ class ComputedTorqueController:
 
         :param base_ref: ``(r*, R*, v_b*, a_b*)`` as from :meth:`BaseReference.at`.
         :param arm_ref: ``(q*, qd*, qdd*)`` as from :meth:`JointSegment.at`.
-        :raises ValueError: naming the argument, for anything but float64 arrays of its size.
         """
-        tau = np.empty(self.servicer.nv)
-        self._kernel.compute(q, v, *base_ref, *arm_ref, tau)
-        return Efforts(tau[:6], tau[6:])
-
-    def compute_reference(self, q: Vector, v: Vector, base_ref: BaseSetpoint,
-                          arm_ref: ArmSetpoint) -> Efforts:
-        """:meth:`compute` in numpy and Pinocchio's Python calls: the reference."""
         # a_cmd = a* + K_d (v* - v) + K_p e, on the work arrays: every call on a 13-vector
         # costs ~0.3 us against ~10 ns of arithmetic, so as few calls as the formula allows.
         a_cmd, a_ref = self._a_cmd, self._a_ref

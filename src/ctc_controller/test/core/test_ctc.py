@@ -97,42 +97,6 @@ def test_saturation_holds_every_effort_at_its_limit():
     assert np.all(np.abs(efforts.base_wrench[3:]) <= 2.0)
 
 
-@pytest.mark.parametrize('payload', ['none', 'rigid'])
-def test_compiled_law_is_the_numpy_reference(payload):
-    """``compute`` (the compiled kernel) against ``compute_reference`` on random states and
-    set-points, saturation included (large errors hit the limits): 1e-12."""
-    controller = ComputedTorqueController(CtcConfig(model=ServicerConfig(
-        payload=PayloadConfig(kind=payload))))
-    servicer = controller.servicer
-    rng = np.random.default_rng(3)
-    for scale in (0.05, 0.5, 3.0):
-        quaternion = rng.normal(size=4)
-        q = servicer.configuration(rng.normal(size=3), quaternion / np.linalg.norm(quaternion),
-                                   Q_M0 + rng.normal(scale=scale, size=7))
-        v = rng.normal(scale=scale, size=servicer.nv)
-        base = BaseReference(rng.normal(size=3), IDENTITY, rng.normal(scale=0.05, size=3))
-        arm = JointSegment(0.0, Q_M0, rng.normal(scale=scale, size=7),
-                           rng.normal(scale=scale, size=7))
-        refs = base.at(2.0), arm.at(0.7)
-        for got, want in zip(controller.compute(q, v, *refs),
-                             controller.compute_reference(q, v, *refs), strict=True):
-            scale = max(1.0, np.abs(want).max())
-            np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
-
-
-def test_compiled_law_refuses_wrong_arrays():
-    controller = ComputedTorqueController()
-    q, v = controller.servicer.configuration(joints=Q_M0), np.zeros(13)
-    base, arm = BaseReference(np.zeros(3), IDENTITY, np.zeros(3)).at(0.0), \
-        JointSegment.hold(0.0, Q_M0).at(0.0)
-    with pytest.raises(ValueError, match='v: expected 13 contiguous float64 values'):
-        controller.compute(q, v[:7], base, arm)
-    with pytest.raises(ValueError, match='rotation_ref: expected 9 contiguous float64 values'):
-        controller.compute(q, v, (base[0], base[1].T, base[2], base[3]), arm)
-    with pytest.raises(ValueError, match='q_ref: expected 7 contiguous float64 values'):
-        controller.compute(q, v, base, (arm[0].astype(np.float32), arm[1], arm[2]))
-
-
 def test_rotating_base_reference_is_consistent():
     omega = np.array([np.deg2rad(3.0), 0.0, 0.0])
     reference = BaseReference(np.zeros(3), IDENTITY, omega)

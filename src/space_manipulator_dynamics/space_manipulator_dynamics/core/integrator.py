@@ -16,12 +16,6 @@ formulas allow: the four stages' ``(k_i, a_i)`` pairs live in one preallocated r
 ``theta_i = c k_(i-1)`` and ``v_i = v + c a_(i-1)`` come from one multiply of a row, and the final
 weighted sums of both are one (4,) x (4, 2 nv) product; the bracket series runs on Python floats.
 The result is the textbook RKMK4 up to rounding (a test compares it with the plain formulas).
-
-That Python step is the reference. The plant's and the target's common case, accelerations
-from ABA with the efforts held over the step, runs compiled (:meth:`LieGroupRK4.step_aba`,
-:mod:`.kernels`: the same formulas in one call, the four ABA and four ``integrate`` inside):
-in Python the numpy calls around those eight Pinocchio calls cost twice the calls themselves.
-A test holds the two to 1e-12.
 """
 
 from __future__ import annotations
@@ -31,8 +25,6 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
-
-from .kernels import AbaStepper
 
 Vector = NDArray[np.float64]
 Acceleration = Callable[[Vector, Vector], Vector]
@@ -102,7 +94,6 @@ class LieGroupRK4:
         self._weights = np.array([1.0, 2.0, 2.0, 1.0]) / 6.0
         self._scales_dt = float('nan')
         self._scale_rows(1.0)                    # sets _scales
-        self._aba = AbaStepper(model.saveToString())   # the model exactly, serialised
 
     def _scale_rows(self, dt: float) -> tuple[Vector, Vector, Vector]:
         """``dt / 2``, ``dt`` (as (2 nv,) rows: an array times an array is ~2x cheaper than an
@@ -143,11 +134,3 @@ class LieGroupRK4:
         v_next = total[nv:]
         v_next += v
         return integrate(model, q, total[:nv]), v_next
-
-    def step_aba(self, q: Vector, v: Vector, dt: float, tau: Vector
-                 ) -> tuple[Vector, Vector, bool]:
-        """:meth:`step` with ``acceleration(q, v) = aba(model, data, q, v, tau)``, compiled
-        (``tau``: float64 (nv,), held over the step): new arrays, and whether they are finite."""
-        q_next, v_next = np.empty(self._model.nq), np.empty(self._nv)
-        finite = self._aba.step(q, v, tau, dt, q_next, v_next)
-        return q_next, v_next, finite

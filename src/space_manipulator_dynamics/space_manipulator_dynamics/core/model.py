@@ -24,7 +24,6 @@ from numpy.typing import ArrayLike, NDArray
 from spacegnc_util.core.validation import finite_vector, require
 
 from .config import ServicerConfig, resolve_urdf
-from .kernels import GjmSingularValues
 
 Vector = NDArray[np.float64]
 Matrix = NDArray[np.float64]
@@ -121,7 +120,6 @@ class ServicerModel:
         self.joint_names = tuple(self.model.names[2:2 + n_arm])
         self.effort_limits = np.array(self.model.effortLimit[self.layout.arm_v])
         self.total_mass = float(pin.computeTotalMass(self.model))
-        self._gjm = GjmSingularValues(self.model.saveToString(), self.ee_frame_id, 6, n_arm)
         self._strict_lower = np.tri(self.model.nv, k=-1, dtype=bool)
 
     @property
@@ -213,11 +211,8 @@ class ServicerModel:
         return jac[:, arm] - jac[:, :6] @ coupling
 
     def gjm_singular_values(self, q: Vector) -> Vector:
-        """Singular values of the GJM, descending (6,) (m/rad for the first 3 rows' scale):
-        compiled (:mod:`.kernels`), the SVD of :meth:`generalized_jacobian` to 1e-12."""
-        values = np.empty(min(6, self.layout.n_arm))
-        self._gjm.singular_values(q, values)
-        return values
+        """Singular values of the GJM, descending (6,) (m/rad for the first 3 rows' scale)."""
+        return np.linalg.svd(self.generalized_jacobian(q), compute_uv=False)
 
     # --- invariants ------------------------------------------------------------------------
     def momentum(self, q: Vector, v: Vector) -> tuple[Vector, Vector]:

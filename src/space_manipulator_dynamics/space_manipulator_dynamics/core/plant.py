@@ -190,11 +190,14 @@ class ServicerPlant:
             self.lock_joint(self._pending_locks.pop(0).joint)
         self._tau = tau
         if self._locked or self._has_payload_joint:
-            q, v = self._integrator.step(self._q, self._v, self.config.dt, self._acceleration)
-            finite = all_finite(q) and all_finite(v)
-        else:                         # the common case: ABA with the efforts held, compiled
-            q, v, finite = self._integrator.step_aba(self._q, self._v, self.config.dt, tau)
-        if not finite:
+            acceleration = self._acceleration
+        else:                         # the common case, without a Python layer per stage
+            model, data, aba = self._model, self._data, pin.aba
+
+            def acceleration(q: Vector, v: Vector) -> Vector:
+                return aba(model, data, q, v, tau)
+        q, v = self._integrator.step(self._q, self._v, self.config.dt, acceleration)
+        if not (all_finite(q) and all_finite(v)):
             raise ValueError(f'plant.state: integration diverged at t = {self.t:.3f} s; '
                              'state kept')
         self._set_state(q, v)

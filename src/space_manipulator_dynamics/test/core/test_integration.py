@@ -1,7 +1,5 @@
 """The plant's integration: order, conservation laws, free-flying forces, joint locks."""
 
-from functools import partial
-
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -114,43 +112,6 @@ def test_rkmk4_step_is_the_textbook_formulas():
         np.testing.assert_allclose(fast[0], reference[0], rtol=0, atol=1e-14)
         np.testing.assert_allclose(fast[1], reference[1], rtol=0, atol=1e-14)
         q = fast[0]
-
-
-@pytest.mark.parametrize('config', [FLOATING, ServicerConfig(
-    mode='free_floating', payload=PayloadConfig(kind='spherical'))], ids=['servicer', 'ball'])
-def test_compiled_aba_step_is_the_python_step(config):
-    """The compiled step (``_rkmk4.cpp``) against the Python reference with ABA accelerations,
-    on the servicer and on a model with a ball joint (so(3) block): 1e-12, step after step."""
-    servicer = ServicerModel(config)
-    integrator = LieGroupRK4(servicer.model)
-    model, data = servicer.model, servicer.model.createData()
-
-    def aba(q_, v_, tau):
-        return pin.aba(model, data, q_, v_, tau)
-
-    rng = np.random.default_rng(5)
-    q = servicer.configuration((0.1, -0.2, 0.05), (0.1, 0.2, -0.1, 0.97), Q_M0)
-    for _ in range(20):
-        v = rng.normal(scale=0.3, size=servicer.nv)
-        tau = rng.normal(scale=5.0, size=servicer.nv)
-        *compiled, finite = integrator.step_aba(q, v, 0.05, tau)
-        assert finite
-        reference = integrator.step(q, v, 0.05, partial(aba, tau=tau))
-        for got, want in zip(compiled, reference, strict=True):
-            np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
-        q = compiled[0]
-
-
-def test_compiled_aba_step_refuses_wrong_arrays():
-    servicer = ServicerModel(FLOATING)
-    integrator = LieGroupRK4(servicer.model)
-    q, v = servicer.configuration(joints=Q_M0), np.zeros(servicer.nv)
-    with pytest.raises(ValueError, match='tau: expected 13 contiguous float64 values'):
-        integrator.step_aba(q, v, 0.01, np.zeros(7))
-    with pytest.raises(ValueError, match='v: expected 13 contiguous float64 values'):
-        integrator.step_aba(q, v.astype(np.float32), 0.01, np.zeros(13))
-    with pytest.raises(ValueError, match='q: expected 14 contiguous float64 values'):
-        integrator.step_aba(np.zeros((2, 14))[:, 0], v, 0.01, np.zeros(13))
 
 
 def test_rkmk4_leaves_its_inputs_and_the_accelerations_untouched():

@@ -131,11 +131,14 @@ class TargetSim:
         self._v = np.concatenate((rotation.T @ np.asarray(self.config.linear_velocity),
                                   self.config.angular_velocity))
 
+    def _acceleration(self, q: Vector, v: Vector) -> Vector:
+        # Zero generalized force: ABA's angular block is I^-1 ((I w) x w), eq. (2).
+        return pin.aba(self.model, self.data, q, v, self._tau).copy()
+
     def step(self, dt: float) -> None:
         """Advance the state by ``dt`` seconds (> 0)."""
         require_positive('dt', dt)
-        # Zero generalized force: ABA's angular block is I^-1 ((I w) x w), eq. (2).
-        self._q, self._v, _ = self._integrator.step_aba(self._q, self._v, dt, self._tau)
+        self._q, self._v = self._integrator.step(self._q, self._v, dt, self._acceleration)
         increment = dt - self._t_carry
         total = self._t + increment
         self._t_carry = (total - self._t) - increment

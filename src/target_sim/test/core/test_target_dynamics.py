@@ -53,7 +53,7 @@ def test_acceleration_is_euler_equation():
     w = np.array((0.3, -0.2, 0.5))
     quat = np.array((0.1, 0.7, -0.1, 0.7))  # unit norm
     sim = TargetSim(TargetConfig(geometry=g, angular_velocity=tuple(w), quaternion=tuple(quat)))
-    a = pin.aba(sim.model, sim.data, sim.q, sim.v, np.zeros(6))   # what step integrates
+    a = sim._acceleration(sim.q, sim.v)
     inertia = g.inertia
     np.testing.assert_allclose(a[3:], np.linalg.solve(inertia, np.cross(inertia @ w, w)),
                                rtol=1e-12)
