@@ -63,6 +63,14 @@ def ancestors() -> set[int]:
     return pids
 
 
+def command_line(pid: int) -> str:
+    """``pid``'s command line, '' once it is gone."""
+    try:
+        return Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ').decode()
+    except OSError:
+        return ''
+
+
 def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
     """``pid -> (node name or 'campaign', run index or None, RSS kB)`` of every live process
     whose command line mentions ``out`` (the campaign, its workers and their graphs' nodes), the
@@ -71,8 +79,8 @@ def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
     for entry in os.scandir('/proc'):
         if not entry.name.isdigit() or int(entry.name) in own:
             continue
+        cmdline = command_line(int(entry.name))
         try:
-            cmdline = Path(entry.path, 'cmdline').read_bytes().replace(b'\0', b' ').decode()
             status = Path(entry.path, 'status').read_text()
         except OSError:
             continue
@@ -85,13 +93,6 @@ def campaign_processes(out: Path) -> dict[int, tuple[str, int | None, int]]:
                                   int(run.group(1)) if run else None,
                                   int(rss.group(1)) if rss else 0)
     return found
-
-
-def command_line(pid: int) -> str:
-    try:
-        return Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ').decode()[:300]
-    except OSError:
-        return '(gone)'
 
 
 def sample(out: Path, seen: Seen, stop: threading.Event) -> None:
@@ -188,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     if left:
         failures.append(f'{len(left)} processes left: {sorted(set(v[0] for v in left.values()))}')
         for pid in left:
-            print(f'left: pid {pid}: {command_line(pid)}')
+            print(f'left: pid {pid}: {command_line(pid)[:300] or "(gone)"}')
     left_shm = shm_left(seen.shm)
     if left_shm:
         failures.append(f'{len(left_shm)} shared-memory files of its nodes left: {left_shm[:4]}')
